@@ -1,0 +1,200 @@
+//! Sampled controllers: a sample of the measurements in, a force out.
+//!
+//! A controller is sampled at communication points `t_k`: it reads the plant's
+//! outputs at `t_k` and returns `F_k`, which the master holds on the cart until the
+//! next sample (at once under Gauss–Seidel coupling, one step later under Jacobi;
+//! SPEC §5). Every law here integrates with the trapezoidal rule over the actual
+//! interval between samples, so variable step sizes work.
+//!
+//! - [`TdeSmc`]: the proposed time-delay-estimation sliding-mode controller;
+//! - [`Wu`], [`Lei`]: the two model-based baselines, as reconstructed
+//!   (`docs/baselines.md`).
+
+mod lei;
+mod tde_smc;
+mod wu;
+
+pub use lei::{Lei, LeiParams};
+pub use tde_smc::{ForceSource, TdeSmc, TdeSmcParams};
+pub use wu::{Wu, WuParams, WuReading};
+
+use crate::error::{Error, finite_input};
+use crate::plant::PlantOutputs;
+
+/// What a controller samples at a communication point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    /// Cart position `x` [m].
+    pub x: f64,
+    /// Cart velocity `ẋ` [m/s].
+    pub v: f64,
+    /// Swing angle `θ` [rad].
+    pub theta: f64,
+    /// Swing rate `θ̇` [rad/s].
+    pub omega: f64,
+    /// Force the plant applied over the last interval, `F_applied` [N].
+    pub f_applied: f64,
+}
+
+impl Measurement {
+    /// Refuses a NaN or infinite signal, naming it.
+    pub fn validate(&self) -> Result<(), Error> {
+        finite_input("x", self.x)?;
+        finite_input("v", self.v)?;
+        finite_input("theta", self.theta)?;
+        finite_input("omega", self.omega)?;
+        finite_input("F_applied", self.f_applied)?;
+        Ok(())
+    }
+}
+
+impl From<&PlantOutputs> for Measurement {
+    fn from(y: &PlantOutputs) -> Self {
+        Self {
+            x: y.state.x,
+            v: y.state.v,
+            theta: y.state.theta,
+            omega: y.state.omega,
+            f_applied: y.f_applied,
+        }
+    }
+}
+
+/// The force and the diagnostics a controller reports for one sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlOutput {
+    /// Force on the cart `F` [N], held until the next sample.
+    pub force: f64,
+    /// Reference position `x_r` [m] (`P_d` for the regulating baselines).
+    pub x_ref: f64,
+    /// Tracking error `e = x − x_r` [m].
+    pub e: f64,
+    /// Sliding variable `s` [m/s] (Wu: `ξ̇`, Lei: its surface).
+    pub s: f64,
+    /// Lumped-disturbance estimate `Ñ` [N] (Wu: 0, Lei: its integral term).
+    pub n_hat: f64,
+}
+
+/// A sampled controller.
+pub trait Controller {
+    /// Samples the measurements `y` at time `t` [s] and returns the force to hold
+    /// until the next sample. On error nothing of the controller's memory changes.
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error>;
+}
+
+/// One of the three laws, chosen at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Law {
+    /// The proposed TDE-SMC.
+    TdeSmc(TdeSmc),
+    /// Wu et al.
+    Wu(Wu),
+    /// Lei et al.
+    Lei(Lei),
+}
+
+impl Controller for Law {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        match self {
+            Law::TdeSmc(c) => c.sample(t, y),
+            Law::Wu(c) => c.sample(t, y),
+            Law::Lei(c) => c.sample(t, y),
+        }
+    }
+}
+
+/// `sgn` with `sgn(0) = 0` (paper eq. 14).
+#[inline]
+pub(crate) fn sgn(s: f64) -> f64 {
+    if s > 0.0 {
+        1.0
+    } else if s < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The time of the previous sample, and the check that time moves forward.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Clock {
+    last: Option<f64>,
+}
+
+impl Clock {
+    /// The interval since the previous sample (`None` at the first), refusing a
+    /// non-finite `t` or one that does not move forward.
+    pub(crate) fn elapsed(&self, t: f64) -> Result<Option<f64>, Error> {
+        finite_input("t", t)?;
+        match self.last {
+            None => Ok(None),
+            Some(last) if t > last => Ok(Some(t - last)),
+            Some(_) => Err(Error::Parameter {
+                name: "t",
+                value: t,
+                allowed: "> the previous sample time",
+            }),
+        }
+    }
+
+    pub(crate) fn tick(&mut self, t: f64) {
+        self.last = Some(t);
+    }
+}
+
+/// Trapezoidal integral `∫₀ᵗ y dτ` of a sampled signal.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Integral {
+    value: f64,
+    last: f64,
+}
+
+impl Integral {
+    /// The integral up to the current sample `y`, `dt` after the previous one
+    /// (`None` at the first sample); commit it with [`Integral::commit`].
+    pub(crate) fn peek(&self, dt: Option<f64>, y: f64) -> f64 {
+        dt.map_or(0.0, |dt| self.value + 0.5 * dt * (self.last + y))
+    }
+
+    pub(crate) fn commit(&mut self, value: f64, y: f64) {
+        self.value = value;
+        self.last = y;
+    }
+}
+
+/// Refuses a force that is not finite: the controller diverged.
+pub(crate) fn finite_force(force: f64) -> Result<f64, Error> {
+    if force.is_finite() {
+        Ok(force)
+    } else {
+        Err(Error::Diverged { what: "F" })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sgn_of_zero_is_zero() {
+        assert_eq!(
+            (sgn(2.0), sgn(-1e-300), sgn(0.0), sgn(-0.0)),
+            (1.0, -1.0, 0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn trapezoid_integrates_a_line_exactly_on_uneven_steps() {
+        let mut clock = Clock::default();
+        let mut i = Integral::default();
+        let mut value = 0.0;
+        for t in [0.0, 0.1, 0.15, 0.4, 1.0] {
+            let dt = clock.elapsed(t).unwrap();
+            value = i.peek(dt, 2.0 * t);
+            i.commit(value, 2.0 * t);
+            clock.tick(t);
+        }
+        assert!((value - 1.0).abs() < 1e-15);
+        assert!(clock.elapsed(1.0).is_err() && clock.elapsed(f64::NAN).is_err());
+    }
+}

@@ -1,0 +1,237 @@
+//! The proposed controller: time-delay estimation + sliding mode (paper §2.2, §3;
+//! SPEC §2).
+//!
+//! With a constant `Λ > 0` and `M_act = M + m sin²θ`, the cart dynamics read
+//!
+//! ```text
+//! Λ ẍ + N = F                                                        (7)
+//! Ñ(t_k) = F(t_k − h) − Λ ẍ(t_k − h)                                  (8)
+//! e = x − x_r,   s = ė + k_x e                                       (10–11)
+//! F = Ñ + Λ ( ẍ_r − k_x ė − η sgn(s) − k s )                          (18)
+//! ```
+//!
+//! Sampled at `t_k` with the actual interval `h_k = t_k − t_{k−1}`:
+//! `ẍ(t_k − h)` is the mean acceleration over that interval,
+//! `(ẋ_k − ẋ_{k−1}) / h_k`, and `F(t_k − h)` is the force paired with it. The
+//! default [`ForceSource::Applied`] takes the force the plant reports it applied over
+//! that same interval (`F_applied`), which is right under Gauss–Seidel and Jacobi
+//! coupling alike; [`ForceSource::OwnOutput`] takes the controller's previous output,
+//! which is the same force only when the coupling has no delay — with one step of
+//! delay (Jacobi) the pair no longer matches and the loop diverges (SPEC §5; the
+//! tests show it). At the first sample there is no past: `Ñ = 0` (start at rest).
+//!
+//! The reference is eq. (23) ([`crate::trajectory`]), with `∫θ` integrated by the
+//! trapezoidal rule over the samples.
+//!
+//! Lemma 1 asks `|1 − M_act/Λ| < 1`, i.e. `Λ > M_act/2`. The controller does not know
+//! `M_act`, so it cannot refuse a `Λ` that violates it; the tests show that such a `Λ`
+//! makes the loop unstable.
+
+use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
+use crate::error::{Error, non_negative, positive};
+use crate::trajectory::{Trajectory, TrajectoryParams};
+
+/// Which force the time-delay estimate (8) pairs with the measured acceleration.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ForceSource {
+    /// `F_applied`, the force the plant integrated over the last interval (default).
+    #[default]
+    Applied,
+    /// The controller's own previous output (right only without coupling delay).
+    OwnOutput,
+}
+
+/// Gains of eq. (18) and the trajectory of eq. (23).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TdeSmcParams {
+    /// `Λ` [kg].
+    pub lambda: f64,
+    /// Sliding-surface gain `k_x` [1/s].
+    pub k_x: f64,
+    /// Switching gain `η` [m/s²].
+    pub eta: f64,
+    /// Reaching-law gain `k` [1/s].
+    pub k: f64,
+    /// The reference trajectory.
+    pub trajectory: TrajectoryParams,
+    /// The force paired with the measured acceleration in (8).
+    pub force_source: ForceSource,
+}
+
+impl TdeSmcParams {
+    /// The paper's gains (§6): `Λ = 35, k_x = 10, η = 2, k = 40`, trajectory as printed.
+    pub const PAPER: Self = Self {
+        lambda: 35.0,
+        k_x: 10.0,
+        eta: 2.0,
+        k: 40.0,
+        trajectory: TrajectoryParams::PAPER,
+        force_source: ForceSource::Applied,
+    };
+
+    /// Checks `Λ, k_x, k > 0`, `η ≥ 0` and the trajectory.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("Lambda", self.lambda)?;
+        positive("k_x", self.k_x)?;
+        non_negative("eta", self.eta)?;
+        positive("k", self.k)?;
+        self.trajectory.validate()
+    }
+}
+
+/// What the estimator remembers of the previous sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Memory {
+    clock: Clock,
+    v: f64,
+    force: f64,
+    theta_integral: Integral,
+}
+
+/// The TDE-SMC controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TdeSmc {
+    params: TdeSmcParams,
+    trajectory: Trajectory,
+    memory: Memory,
+}
+
+impl TdeSmc {
+    /// Refuses invalid gains.
+    pub fn new(params: TdeSmcParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            trajectory: Trajectory::new(params.trajectory)?,
+            memory: Memory::default(),
+        })
+    }
+
+    /// The gains.
+    pub fn params(&self) -> &TdeSmcParams {
+        &self.params
+    }
+}
+
+impl Controller for TdeSmc {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        y.validate()?;
+        let TdeSmcParams {
+            lambda,
+            k_x,
+            eta,
+            k,
+            force_source,
+            ..
+        } = self.params;
+        let mem = &self.memory;
+        let dt = mem.clock.elapsed(t)?;
+        // Eq. (8): the lumped term one interval ago.
+        let n_hat = dt.map_or(0.0, |dt| {
+            let x_dd = (y.v - mem.v) / dt;
+            let force = match force_source {
+                ForceSource::Applied => y.f_applied,
+                ForceSource::OwnOutput => mem.force,
+            };
+            force - lambda * x_dd
+        });
+        let theta_integral = mem.theta_integral.peek(dt, y.theta);
+        let r = self
+            .trajectory
+            .reference(t, theta_integral, y.theta, y.omega);
+        // Eqs. (10), (11), (18).
+        let e = y.x - r.x;
+        let e_dot = y.v - r.v;
+        let s = e_dot + k_x * e;
+        let force = finite_force(n_hat + lambda * (r.a - k_x * e_dot - eta * sgn(s) - k * s))?;
+
+        let mem = &mut self.memory;
+        mem.clock.tick(t);
+        mem.v = y.v;
+        mem.force = force;
+        mem.theta_integral.commit(theta_integral, y.theta);
+        Ok(ControlOutput {
+            force,
+            x_ref: r.x,
+            e,
+            s,
+            n_hat,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_gains_are_refused_by_name() {
+        let name = |p: TdeSmcParams| match TdeSmc::new(p) {
+            Err(Error::Parameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let p = TdeSmcParams::PAPER;
+        assert_eq!(name(TdeSmcParams { lambda: 0.0, ..p }), "Lambda");
+        assert_eq!(name(TdeSmcParams { k_x: -1.0, ..p }), "k_x");
+        assert_eq!(name(TdeSmcParams { eta: -0.5, ..p }), "eta");
+        assert_eq!(name(TdeSmcParams { k: f64::NAN, ..p }), "k");
+        let mut q = p;
+        q.trajectory.k_v = 0.0;
+        assert_eq!(name(q), "k_v");
+    }
+
+    #[test]
+    fn non_finite_measurement_is_an_error_and_changes_nothing() {
+        let mut c = TdeSmc::new(TdeSmcParams::PAPER).unwrap();
+        c.sample(0.0, &Measurement::default()).unwrap();
+        let before = c.clone();
+        for bad in [
+            Measurement {
+                x: f64::NAN,
+                ..Default::default()
+            },
+            Measurement {
+                omega: f64::INFINITY,
+                ..Default::default()
+            },
+            Measurement {
+                f_applied: f64::NAN,
+                ..Default::default()
+            },
+        ] {
+            assert!(matches!(c.sample(1e-3, &bad), Err(Error::NonFinite { .. })));
+        }
+        assert!(matches!(
+            c.sample(0.0, &Measurement::default()),
+            Err(Error::Parameter { name: "t", .. })
+        ));
+        assert_eq!(c, before);
+    }
+
+    #[test]
+    fn estimate_pairs_the_acceleration_with_the_chosen_force() {
+        let p = TdeSmcParams::PAPER;
+        let mut applied = TdeSmc::new(p).unwrap();
+        let mut own = TdeSmc::new(TdeSmcParams {
+            force_source: ForceSource::OwnOutput,
+            ..p
+        })
+        .unwrap();
+        let y0 = Measurement::default();
+        let f0 = applied.sample(0.0, &y0).unwrap().force;
+        own.sample(0.0, &y0).unwrap();
+        // 1 ms later the cart moves at 2 mm/s: ẍ = 2 m/s²; the plant applied 100 N.
+        let y1 = Measurement {
+            v: 2e-3,
+            f_applied: 100.0,
+            ..y0
+        };
+        let n_applied = applied.sample(1e-3, &y1).unwrap().n_hat;
+        let n_own = own.sample(1e-3, &y1).unwrap().n_hat;
+        assert!(
+            (n_applied - (100.0 - 35.0 * 2.0)).abs() < 1e-9,
+            "{n_applied}"
+        );
+        assert!((n_own - (f0 - 35.0 * 2.0)).abs() < 1e-9, "{n_own}");
+    }
+}

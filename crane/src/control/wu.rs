@@ -1,0 +1,129 @@
+//! Baseline of Wu et al. [42]: an energy-shaping regulator on a partial feedback
+//! linearisation, with the *nominal* model (SPEC §4; reasoning in
+//! `docs/baselines.md`).
+//!
+//! ```text
+//! ξ  = x − P_d − λ ∫₀ᵗ sinθ dτ − k_E sinθ
+//! ξ̇  = ẋ − λ sinθ − k_E θ̇ cosθ
+//! u  = −k_d k_p ξ̇ − k_p ξ + λ θ̇ cosθ                                 (reading R, default)
+//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ + λ θ̇ cosθ         (reading B)
+//! F  = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²)
+//! ```
+//!
+//! `M, m, L, g` are the controller's nominal model, fixed while the plant changes:
+//! that is why the law degrades off-nominal. It regulates to `P_d` (no trajectory)
+//! and, having no integral action on `x`, stops short of the target under Coulomb
+//! friction. `∫ sinθ` is integrated by the trapezoidal rule over the samples.
+
+use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force};
+use crate::error::{Error, finite_parameter, positive};
+use crate::plant::CraneParams;
+
+/// Where the printed law's lost bracket goes (SPEC §4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WuReading {
+    /// `−k_d k_p ξ̇` (reading R): the only reading that settles near the paper's time.
+    #[default]
+    Product,
+    /// `−k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ]` (reading B).
+    Split,
+}
+
+/// Gains and nominal model of the Wu law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WuParams {
+    /// The controller's nominal crane model.
+    pub model: CraneParams,
+    /// Target `P_d` [m].
+    pub p_d: f64,
+    /// `k_d` [s].
+    pub k_d: f64,
+    /// `k_E` [m].
+    pub k_e: f64,
+    /// `k_p` [1/s²].
+    pub k_p: f64,
+    /// `λ` [m/s].
+    pub lambda: f64,
+    /// Bracket reading.
+    pub reading: WuReading,
+}
+
+impl WuParams {
+    /// The paper's gains (§6): `k_d = 3.2, k_E = 1.4, k_p = 0.3, λ = 1.8`, nominal model.
+    pub const PAPER: Self = Self {
+        model: CraneParams::NOMINAL,
+        p_d: 3.0,
+        k_d: 3.2,
+        k_e: 1.4,
+        k_p: 0.3,
+        lambda: 1.8,
+        reading: WuReading::Product,
+    };
+
+    /// Checks the model and `k_d, k_E, k_p, λ > 0`, `P_d` finite.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.model.validate_as_nominal()?;
+        finite_parameter("P_d", self.p_d)?;
+        positive("k_d", self.k_d)?;
+        positive("k_E", self.k_e)?;
+        positive("k_p", self.k_p)?;
+        positive("lambda", self.lambda)?;
+        Ok(())
+    }
+}
+
+/// The Wu controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wu {
+    params: WuParams,
+    clock: Clock,
+    sin_integral: Integral,
+}
+
+impl Wu {
+    /// Refuses invalid gains.
+    pub fn new(params: WuParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            clock: Clock::default(),
+            sin_integral: Integral::default(),
+        })
+    }
+}
+
+impl Controller for Wu {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        y.validate()?;
+        let WuParams {
+            model,
+            p_d,
+            k_d,
+            k_e,
+            k_p,
+            lambda,
+            reading,
+        } = self.params;
+        let dt = self.clock.elapsed(t)?;
+        let (sin, cos) = y.theta.sin_cos();
+        let sin_integral = self.sin_integral.peek(dt, sin);
+        let xi = y.x - p_d - lambda * sin_integral - k_e * sin;
+        let xi_dot = y.v - lambda * sin - k_e * y.omega * cos;
+        let damping = match reading {
+            WuReading::Product => k_d * k_p * xi_dot,
+            WuReading::Split => k_d * (k_p * (y.v - lambda * sin) - k_e * y.omega * cos),
+        };
+        let u = -damping - k_p * xi + lambda * y.omega * cos;
+        let force = finite_force(model.feedback_linearising_force(y.theta, y.omega, u))?;
+
+        self.clock.tick(t);
+        self.sin_integral.commit(sin_integral, sin);
+        Ok(ControlOutput {
+            force,
+            x_ref: p_d,
+            e: y.x - p_d,
+            s: xi,
+            n_hat: 0.0,
+        })
+    }
+}

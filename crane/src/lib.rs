@@ -1,0 +1,24 @@
+//! Physics and control of an underactuated overhead crane, after Lin & Wu (2026),
+//! *Robust Trajectory Tracking Control of Underactuated Overhead Cranes via Time
+//! Delay Estimation and the Sliding Mode Technique*.
+//!
+//! Pure Rust, no FFI: everything the two FMUs compute, plus the closed-loop
+//! reference runner and the paper's experiments.
+//!
+//! - [`plant`]: the exact nonlinear crane, disturbances, RK4 integrator;
+//! - [`trajectory`]: the anti-sway reference trajectory (eq. 23);
+//! - [`control`]: the proposed TDE-SMC and the baselines of Wu et al. and Lei et al.;
+//! - [`metrics`]: `t_s`, `M_p`, `θ_max`, `E_ss`;
+//! - [`runner`]: Gauss–Seidel and Jacobi closed loops;
+//! - [`paper`]: load cases, methods and the published tables.
+#![forbid(unsafe_code)]
+
+pub mod control;
+mod error;
+pub mod metrics;
+pub mod paper;
+pub mod plant;
+pub mod runner;
+pub mod trajectory;
+
+pub use error::Error;

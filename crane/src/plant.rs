@@ -1,0 +1,550 @@
+//! The overhead crane: a cart with a suspended payload (paper §2.2, SPEC §1).
+//!
+//! State `x` (cart position), `v = ẋ`, `θ` (swing, 0 = hanging down), `ω = θ̇`;
+//! input `F` on the cart; parameters `M`, `m`, `L`, `g`.
+//!
+//! ```text
+//! (M + m) ẍ + m L cosθ θ̈ − m L θ̇² sinθ = F + d1          (1)
+//! m L cosθ ẍ + m L² θ̈ + m g L sinθ      = d2               (2)
+//! ```
+//!
+//! solved exactly for the accelerations:
+//!
+//! ```text
+//! ẍ = [F + d1 + m L ω² sinθ + m g sinθ cosθ − cosθ·d2/L] / (M + m sin²θ)
+//! θ̈ = [d2/(m L) − cosθ·ẍ − g sinθ] / L
+//! ```
+//!
+//! Disturbance model of paper §6.4 (signs reconstructed, SPEC §1), both dissipative:
+//!
+//! ```text
+//! d1 = −( 5.5 ẋ + 5 tanh(50 ẋ) + 2 ẋ|ẋ| + 0.5 L θ̇ cosθ )
+//! d2 = −0.5 L ( ẋ cosθ + L θ̇ )
+//! ```
+//!
+//! plus the external `d1_ext`, `d2_ext`, held constant over a step. With
+//! `F = d1 = d2 = 0` the energy
+//! `E = ½(M+m)v² + m L v ω cosθ + ½ m L² ω² + m g L (1 − cosθ)` is conserved.
+//!
+//! The integrator is classical RK4 with `n = ceil(h / h_max)` equal sub-steps, so
+//! every step lands exactly on `t + h` whatever `h` is; `F` is held over the step
+//! (zero-order hold).
+
+use crate::error::{Error, finite_input, finite_parameter, positive};
+
+/// Physical parameters of the crane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CraneParams {
+    /// Cart mass `M` [kg].
+    pub cart_mass: f64,
+    /// Payload mass `m` [kg].
+    pub payload_mass: f64,
+    /// Cable length `L` [m].
+    pub cable_length: f64,
+    /// Gravitational acceleration `g` [m/s²].
+    pub gravity: f64,
+}
+
+impl CraneParams {
+    /// The paper's nominal crane (§6): `M = 24 kg, m = 8 kg, L = 1.2 m, g = 9.8 m/s²`.
+    pub const NOMINAL: Self = Self {
+        cart_mass: 24.0,
+        payload_mass: 8.0,
+        cable_length: 1.2,
+        gravity: 9.8,
+    };
+
+    /// Checks `M, m, L, g > 0` (all finite).
+    pub fn validate(&self) -> Result<(), Error> {
+        self.validate_named(["M", "m", "L", "g"])
+    }
+
+    /// As [`CraneParams::validate`], for a controller's nominal model: the error names
+    /// `M_nom`, `m_nom`, `L_nom`, `g_nom`.
+    pub fn validate_as_nominal(&self) -> Result<(), Error> {
+        self.validate_named(["M_nom", "m_nom", "L_nom", "g_nom"])
+    }
+
+    fn validate_named(&self, names: [&'static str; 4]) -> Result<(), Error> {
+        positive(names[0], self.cart_mass)?;
+        positive(names[1], self.payload_mass)?;
+        positive(names[2], self.cable_length)?;
+        positive(names[3], self.gravity)?;
+        Ok(())
+    }
+
+    /// The force that makes `ẍ = u` when `d1 = d2 = 0`, from eq. (4):
+    /// `F = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²)`.
+    #[inline]
+    pub fn feedback_linearising_force(&self, theta: f64, omega: f64, u: f64) -> f64 {
+        let (sin, cos) = theta.sin_cos();
+        let m = self.payload_mass;
+        (self.cart_mass + m * sin * sin) * u
+            - m * sin * (self.gravity * cos + self.cable_length * omega * omega)
+    }
+
+    /// `(ẍ, θ̈)` from equations (1)–(2) solved for the accelerations.
+    #[inline]
+    pub fn accelerations(&self, s: &State, force: f64, d1: f64, d2: f64) -> (f64, f64) {
+        let Self {
+            cart_mass: big_m,
+            payload_mass: m,
+            cable_length: l,
+            gravity: g,
+        } = *self;
+        let (sin, cos) = s.theta.sin_cos();
+        let x_dd = (force + d1 + m * l * s.omega * s.omega * sin + m * g * sin * cos
+            - cos * d2 / l)
+            / (big_m + m * sin * sin);
+        let theta_dd = (d2 / (m * l) - cos * x_dd - g * sin) / l;
+        (x_dd, theta_dd)
+    }
+
+    /// Total mechanical energy `E` [J] (conserved when `F = d1 = d2 = 0`).
+    pub fn energy(&self, s: &State) -> f64 {
+        let Self {
+            cart_mass: big_m,
+            payload_mass: m,
+            cable_length: l,
+            gravity: g,
+        } = *self;
+        0.5 * (big_m + m) * s.v * s.v
+            + m * l * s.v * s.omega * s.theta.cos()
+            + 0.5 * m * l * l * s.omega * s.omega
+            + m * g * l * (1.0 - s.theta.cos())
+    }
+}
+
+/// The crane's state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    /// Cart position `x` [m].
+    pub x: f64,
+    /// Cart velocity `v = ẋ` [m/s].
+    pub v: f64,
+    /// Swing angle `θ` [rad], 0 = hanging straight down.
+    pub theta: f64,
+    /// Swing rate `ω = θ̇` [rad/s].
+    pub omega: f64,
+}
+
+impl State {
+    fn is_finite(&self) -> bool {
+        self.x.is_finite() && self.v.is_finite() && self.theta.is_finite() && self.omega.is_finite()
+    }
+
+    /// `self + k·d`, with `d` a time derivative `(ẋ, v̇, θ̇, ω̇)`.
+    #[inline]
+    fn advanced(&self, k: f64, d: &State) -> State {
+        State {
+            x: self.x + k * d.x,
+            v: self.v + k * d.v,
+            theta: self.theta + k * d.theta,
+            omega: self.omega + k * d.omega,
+        }
+    }
+}
+
+/// Which state-dependent disturbance acts on the plant, besides the external one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DisturbanceModel {
+    /// `d1 = d2 = 0`.
+    #[default]
+    None,
+    /// Friction and drag of paper §6.4 (see the module docs).
+    Paper,
+}
+
+impl DisturbanceModel {
+    /// `(d1 [N], d2 [N·m])` acting in state `s`.
+    #[inline]
+    pub fn evaluate(self, p: &CraneParams, s: &State) -> (f64, f64) {
+        match self {
+            DisturbanceModel::None => (0.0, 0.0),
+            DisturbanceModel::Paper => {
+                let l = p.cable_length;
+                let cos = s.theta.cos();
+                let d1 = -(5.5 * s.v
+                    + 5.0 * (50.0 * s.v).tanh()
+                    + 2.0 * s.v * s.v.abs()
+                    + 0.5 * l * s.omega * cos);
+                let d2 = -0.5 * l * (s.v * cos + l * s.omega);
+                (d1, d2)
+            }
+        }
+    }
+}
+
+/// Everything that configures a plant; [`Plant::new`] checks it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantConfig {
+    /// The crane's physical parameters.
+    pub params: CraneParams,
+    /// The state-dependent disturbance.
+    pub disturbance: DisturbanceModel,
+    /// Largest RK4 sub-step `h_max` [s].
+    pub h_max: f64,
+    /// State at `t = 0`.
+    pub initial: State,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            params: CraneParams::NOMINAL,
+            disturbance: DisturbanceModel::None,
+            h_max: PlantConfig::DEFAULT_H_MAX,
+            initial: State::default(),
+        }
+    }
+}
+
+impl PlantConfig {
+    /// Default RK4 sub-step: 10 sub-steps per 1 ms communication step.
+    pub const DEFAULT_H_MAX: f64 = 1e-4;
+    /// Upper bound on `h_max` [s]: RK4 on this crane stays accurate far below it.
+    pub const MAX_H_MAX: f64 = 0.01;
+    /// Most sub-steps one call may take: bounds the time a step can cost.
+    pub const MAX_SUBSTEPS: f64 = 1e6;
+
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.params.validate()?;
+        if !(self.h_max.is_finite() && self.h_max > 0.0 && self.h_max <= Self::MAX_H_MAX) {
+            return Err(Error::Parameter {
+                name: "h_max",
+                value: self.h_max,
+                allowed: "0 < h_max <= 0.01 s",
+            });
+        }
+        finite_parameter("x0", self.initial.x)?;
+        finite_parameter("v0", self.initial.v)?;
+        finite_parameter("theta0", self.initial.theta)?;
+        finite_parameter("omega0", self.initial.omega)?;
+        Ok(())
+    }
+}
+
+/// What the plant reports at a communication point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlantOutputs {
+    /// The state at the end of the last step.
+    pub state: State,
+    /// The force integrated over the last step, `F_applied` [N] (0 before the first).
+    pub f_applied: f64,
+    /// Total matched disturbance at the end of the last step, `d1` [N].
+    pub d1: f64,
+    /// Total mismatched disturbance at the end of the last step, `d2` [N·m].
+    pub d2: f64,
+}
+
+/// The crane with its integrator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plant {
+    config: PlantConfig,
+    state: State,
+    d1_ext: f64,
+    d2_ext: f64,
+    outputs: PlantOutputs,
+}
+
+impl Plant {
+    /// A plant at its initial state; refuses a bad configuration.
+    pub fn new(config: PlantConfig) -> Result<Self, Error> {
+        config.validate()?;
+        let mut plant = Self {
+            config,
+            state: config.initial,
+            d1_ext: 0.0,
+            d2_ext: 0.0,
+            outputs: PlantOutputs::default(),
+        };
+        plant.outputs = plant.outputs_at(0.0);
+        Ok(plant)
+    }
+
+    /// The configuration it was built with.
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The outputs at the current communication point.
+    pub fn outputs(&self) -> &PlantOutputs {
+        &self.outputs
+    }
+
+    /// Sets the external disturbances `d1_ext` [N] and `d2_ext` [N·m], held over the
+    /// following steps.
+    pub fn set_external_disturbance(&mut self, d1_ext: f64, d2_ext: f64) -> Result<(), Error> {
+        self.d1_ext = finite_input("d1_ext", d1_ext)?;
+        self.d2_ext = finite_input("d2_ext", d2_ext)?;
+        self.outputs = self.outputs_at(self.outputs.f_applied);
+        Ok(())
+    }
+
+    /// Number of RK4 sub-steps for a step of length `h`: `ceil(h / h_max)`.
+    pub fn substeps(&self, h: f64) -> Result<u32, Error> {
+        let n = (h / self.config.h_max).ceil();
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::Parameter {
+                name: "h",
+                value: h,
+                allowed: "finite and > 0",
+            });
+        }
+        if n > PlantConfig::MAX_SUBSTEPS {
+            return Err(Error::Parameter {
+                name: "h",
+                value: h,
+                allowed: "<= 1e6 * h_max",
+            });
+        }
+        Ok(n as u32)
+    }
+
+    /// Integrates over `[t, t + h]` with `force` held constant. On error the plant is
+    /// left exactly as it was.
+    pub fn step(&mut self, force: f64, h: f64) -> Result<(), Error> {
+        finite_input("F", force)?;
+        let n = self.substeps(h)?;
+        let dt = h / f64::from(n);
+        let mut s = self.state;
+        for _ in 0..n {
+            s = self.rk4(&s, force, dt);
+        }
+        if !s.is_finite() {
+            return Err(Error::Diverged {
+                what: "plant state",
+            });
+        }
+        self.state = s;
+        self.outputs = self.outputs_at(force);
+        Ok(())
+    }
+
+    /// `(ẋ, v̇, θ̇, ω̇)` in state `s`.
+    #[inline]
+    fn derivative(&self, s: &State, force: f64) -> State {
+        let p = &self.config.params;
+        let (d1, d2) = self.config.disturbance.evaluate(p, s);
+        let (x_dd, theta_dd) = p.accelerations(s, force, d1 + self.d1_ext, d2 + self.d2_ext);
+        State {
+            x: s.v,
+            v: x_dd,
+            theta: s.omega,
+            omega: theta_dd,
+        }
+    }
+
+    /// One classical RK4 step of length `dt`.
+    #[inline]
+    fn rk4(&self, s: &State, force: f64, dt: f64) -> State {
+        let k1 = self.derivative(s, force);
+        let k2 = self.derivative(&s.advanced(0.5 * dt, &k1), force);
+        let k3 = self.derivative(&s.advanced(0.5 * dt, &k2), force);
+        let k4 = self.derivative(&s.advanced(dt, &k3), force);
+        State {
+            x: s.x + dt / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            v: s.v + dt / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
+            theta: s.theta + dt / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
+            omega: s.omega + dt / 6.0 * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega),
+        }
+    }
+
+    fn outputs_at(&self, f_applied: f64) -> PlantOutputs {
+        let (d1, d2) = self
+            .config
+            .disturbance
+            .evaluate(&self.config.params, &self.state);
+        PlantOutputs {
+            state: self.state,
+            f_applied,
+            d1: d1 + self.d1_ext,
+            d2: d2 + self.d2_ext,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn free_plant(theta0: f64, h_max: f64) -> Plant {
+        Plant::new(PlantConfig {
+            h_max,
+            initial: State {
+                theta: theta0,
+                ..State::default()
+            },
+            ..PlantConfig::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn energy_is_conserved_without_force_or_disturbance() {
+        let mut plant = free_plant(0.3, PlantConfig::DEFAULT_H_MAX);
+        let p = CraneParams::NOMINAL;
+        let e0 = p.energy(plant.state());
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            plant.step(0.0, 1e-3).unwrap();
+            worst = worst.max((p.energy(plant.state()) - e0).abs() / e0);
+        }
+        assert!(worst < 1e-9, "relative energy drift {worst:e}");
+    }
+
+    /// Error at `t = 2 s` against a run with a 64× finer step.
+    fn error_at_2s(h_max: f64) -> f64 {
+        let run = |h_max: f64| {
+            let mut plant = free_plant(0.3, h_max);
+            plant.set_external_disturbance(0.0, 0.0).unwrap();
+            for _ in 0..20 {
+                plant.step(3.0, 0.1).unwrap();
+            }
+            *plant.state()
+        };
+        let (a, b) = (run(h_max), run(h_max / 64.0));
+        ((a.x - b.x).powi(2) + (a.theta - b.theta).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn rk4_converges_with_order_four() {
+        let (coarse, fine) = (error_at_2s(0.01), error_at_2s(0.005));
+        let order = (coarse / fine).log2();
+        assert!((3.7..4.3).contains(&order), "measured order {order}");
+    }
+
+    #[test]
+    fn small_oscillation_period_matches_the_linearised_crane() {
+        let p = CraneParams::NOMINAL;
+        let expected = 2.0
+            * std::f64::consts::PI
+            * (p.cart_mass * p.cable_length / (p.gravity * (p.cart_mass + p.payload_mass))).sqrt();
+        let mut plant = free_plant(1e-3, PlantConfig::DEFAULT_H_MAX);
+        // Upward zero crossings of θ, located by linear interpolation.
+        let h = 1e-4;
+        let mut crossings = Vec::new();
+        let mut prev = plant.state().theta;
+        for k in 1..=200_000 {
+            plant.step(0.0, h).unwrap();
+            let now = plant.state().theta;
+            if prev < 0.0 && now >= 0.0 {
+                let t = (k as f64 - 1.0 + prev / (prev - now)) * h;
+                crossings.push(t);
+            }
+            prev = now;
+        }
+        assert!(crossings.len() >= 5, "{crossings:?}");
+        let measured =
+            (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        assert!(
+            (measured - expected).abs() / expected < 1e-5,
+            "period {measured} s, expected {expected} s"
+        );
+    }
+
+    #[test]
+    fn steps_land_exactly_on_any_length() {
+        let plant = free_plant(0.0, 1e-4);
+        assert_eq!(plant.substeps(1e-3).unwrap(), 10);
+        assert_eq!(plant.substeps(1.05e-3).unwrap(), 11);
+        assert_eq!(plant.substeps(1e-6).unwrap(), 1);
+        // One 3 ms step equals three 1 ms steps when the sub-step is the same length.
+        let (mut a, mut b) = (free_plant(0.2, 1e-4), free_plant(0.2, 1e-4));
+        a.step(10.0, 3e-3).unwrap();
+        for _ in 0..3 {
+            b.step(10.0, 1e-3).unwrap();
+        }
+        let (sa, sb) = (a.state(), b.state());
+        assert!((sa.x - sb.x).abs() < 1e-15 && (sa.theta - sb.theta).abs() < 1e-14);
+    }
+
+    #[test]
+    fn paper_disturbance_dissipates_energy() {
+        let mut plant = Plant::new(PlantConfig {
+            disturbance: DisturbanceModel::Paper,
+            initial: State {
+                v: 1.0,
+                theta: 0.2,
+                ..State::default()
+            },
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        let p = CraneParams::NOMINAL;
+        let mut e = p.energy(plant.state());
+        for _ in 0..2000 {
+            plant.step(0.0, 1e-3).unwrap();
+            let now = p.energy(plant.state());
+            assert!(now <= e + 1e-12, "energy rose from {e} to {now}");
+            e = now;
+        }
+        let out = plant.outputs();
+        assert!(out.d1 != 0.0 && out.d2 != 0.0);
+    }
+
+    #[test]
+    fn bad_configuration_and_inputs_are_refused_and_lose_nothing() {
+        let bad = |f: fn(&mut PlantConfig)| {
+            let mut c = PlantConfig::default();
+            f(&mut c);
+            Plant::new(c).unwrap_err()
+        };
+        assert!(matches!(
+            bad(|c| c.params.cable_length = 0.0),
+            Error::Parameter { name: "L", .. }
+        ));
+        assert!(matches!(
+            bad(|c| c.params.payload_mass = -1.0),
+            Error::Parameter { name: "m", .. }
+        ));
+        assert!(matches!(
+            bad(|c| c.params.cart_mass = f64::NAN),
+            Error::Parameter { name: "M", .. }
+        ));
+        assert!(matches!(
+            bad(|c| c.params.gravity = 0.0),
+            Error::Parameter { name: "g", .. }
+        ));
+        assert!(matches!(
+            bad(|c| c.h_max = 0.0),
+            Error::Parameter { name: "h_max", .. }
+        ));
+        assert!(matches!(
+            bad(|c| c.initial.theta = f64::INFINITY),
+            Error::Parameter { name: "theta0", .. }
+        ));
+
+        let mut plant = free_plant(0.1, 1e-4);
+        plant.step(1.0, 1e-3).unwrap();
+        let before = plant.clone();
+        assert!(matches!(
+            plant.step(f64::NAN, 1e-3),
+            Err(Error::NonFinite { name: "F", .. })
+        ));
+        assert!(matches!(
+            plant.step(1.0, 0.0),
+            Err(Error::Parameter { name: "h", .. })
+        ));
+        assert!(matches!(
+            plant.step(1.0, -1e-3),
+            Err(Error::Parameter { name: "h", .. })
+        ));
+        assert!(matches!(
+            plant.step(1.0, 1e3),
+            Err(Error::Parameter { name: "h", .. })
+        ));
+        assert!(plant.set_external_disturbance(f64::NAN, 0.0).is_err());
+        assert!(matches!(
+            plant.step(1e300, 1e-3),
+            Err(Error::Diverged { .. })
+        ));
+        assert_eq!(plant, before);
+    }
+}

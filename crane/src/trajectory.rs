@@ -1,0 +1,226 @@
+//! Reference trajectory with the anti-sway term (paper §5, eq. 23; SPEC §3).
+//!
+//! ```text
+//! a = 2 k_a t / k_v − ϵ,   b = 2 P_d k_a / k_v²
+//! x_r  = P_d/2 + (k_v² / (4 k_a)) · ln( cosh(a) / cosh(a − b) ) + k_θ ∫₀ᵗ θ dτ     (23)
+//! ẋ_r  = (k_v/2) · (tanh(a) − tanh(a − b)) + k_θ θ
+//! ẍ_r  = k_a · (sech²(a) − sech²(a − b)) + k_θ θ̇
+//! ```
+//!
+//! `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2` (with `|a| − |a − b| = ±b` taken exactly) and `sech z = 2e^(−|z|)/(1 + e^(−2|z|))`
+//! keep every term finite for any `t ≥ 0` (t = 1e6 s included). As `t → ∞`,
+//! `x_r → P_d` (plus the anti-sway term). The smooth part moves at most at `k_v` m/s
+//! with at most about `k_a` m/s².
+
+use crate::error::{Error, finite_parameter, non_negative, positive};
+
+/// Parameters of eq. (23).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrajectoryParams {
+    /// Target position `P_d` [m].
+    pub p_d: f64,
+    /// Velocity coefficient `k_v` [m/s].
+    pub k_v: f64,
+    /// Acceleration coefficient `k_a` [m/s²].
+    pub k_a: f64,
+    /// Initial-state shift `ϵ` [-].
+    pub epsilon: f64,
+    /// Gain of the swing-angle integral `k_θ` [m/(rad·s)].
+    pub k_theta: f64,
+}
+
+impl TrajectoryParams {
+    /// `ϵ` as printed in the paper (§6).
+    pub const EPSILON_PRINTED: f64 = 0.1;
+    /// `ϵ` that reproduces the paper's settling times (SPEC §4; the ϵ scan in
+    /// `docs/reproduction.md` measures it).
+    pub const EPSILON_REPRODUCED: f64 = 4.0;
+
+    /// The paper's trajectory (§6) with `ϵ` as printed: `P_d = 3, k_v = 1.2, k_a = 0.8,
+    /// ϵ = 0.1, k_θ = 3.5`.
+    pub const PAPER: Self = Self {
+        p_d: 3.0,
+        k_v: 1.2,
+        k_a: 0.8,
+        epsilon: Self::EPSILON_PRINTED,
+        k_theta: 3.5,
+    };
+
+    /// Checks `P_d, ϵ` finite, `k_v, k_a > 0`, `k_θ ≥ 0`.
+    pub fn validate(&self) -> Result<(), Error> {
+        finite_parameter("P_d", self.p_d)?;
+        positive("k_v", self.k_v)?;
+        positive("k_a", self.k_a)?;
+        finite_parameter("epsilon", self.epsilon)?;
+        non_negative("k_theta", self.k_theta)?;
+        Ok(())
+    }
+}
+
+/// Position, velocity and acceleration of the reference at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reference {
+    /// `x_r` [m].
+    pub x: f64,
+    /// `ẋ_r` [m/s].
+    pub v: f64,
+    /// `ẍ_r` [m/s²].
+    pub a: f64,
+}
+
+/// The trajectory of eq. (23).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trajectory {
+    params: TrajectoryParams,
+}
+
+/// `ln(cosh(a) / cosh(a − b))` without overflow or cancellation, from
+/// `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2`: when `a` and `a − b` have the same
+/// sign, `|a| − |a − b| = ±b` exactly, so the result stays accurate at any `t`.
+fn ln_cosh_ratio(a: f64, b: f64) -> f64 {
+    let c = a - b;
+    let lead = if a.signum() == c.signum() {
+        a.signum() * b
+    } else {
+        a.abs() - c.abs()
+    };
+    let tail = |z: f64| (-2.0 * z.abs()).exp().ln_1p();
+    lead + tail(a) - tail(c)
+}
+
+/// `sech² z` without overflow.
+fn sech2(z: f64) -> f64 {
+    let e = (-z.abs()).exp();
+    let sech = 2.0 * e / (1.0 + e * e);
+    sech * sech
+}
+
+impl Trajectory {
+    /// Refuses invalid parameters.
+    pub fn new(params: TrajectoryParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &TrajectoryParams {
+        &self.params
+    }
+
+    /// The smooth part of eq. (23), without the anti-sway term (`k_θ = 0`).
+    pub fn smooth(&self, t: f64) -> Reference {
+        let TrajectoryParams {
+            p_d,
+            k_v,
+            k_a,
+            epsilon,
+            ..
+        } = self.params;
+        let a = 2.0 * k_a * t / k_v - epsilon;
+        let b = 2.0 * p_d * k_a / (k_v * k_v);
+        Reference {
+            x: 0.5 * p_d + k_v * k_v / (4.0 * k_a) * ln_cosh_ratio(a, b),
+            v: 0.5 * k_v * (a.tanh() - (a - b).tanh()),
+            a: k_a * (sech2(a) - sech2(a - b)),
+        }
+    }
+
+    /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`.
+    pub fn reference(&self, t: f64, theta_integral: f64, theta: f64, omega: f64) -> Reference {
+        let s = self.smooth(t);
+        let k = self.params.k_theta;
+        Reference {
+            x: s.x + k * theta_integral,
+            v: s.v + k * theta,
+            a: s.a + k * omega,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(epsilon: f64) -> Trajectory {
+        Trajectory::new(TrajectoryParams {
+            epsilon,
+            ..TrajectoryParams::PAPER
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn converges_to_the_target_and_stays_finite() {
+        for epsilon in [0.1, 4.0] {
+            let tr = paper(epsilon);
+            for t in [30.0, 1e3, 1e6, 1e12] {
+                let r = tr.smooth(t);
+                assert!((r.x - 3.0).abs() < 1e-9, "x_r({t}) = {}", r.x);
+                assert!(r.v.abs() < 1e-9 && r.a.abs() < 1e-9, "{r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn starts_where_the_discrepancy_says() {
+        // SPEC §4: ϵ = 0.1 puts x_r(0) ≈ 0.27 m; ϵ = 4 starts at rest at 0.
+        assert!((paper(0.1).smooth(0.0).x - 0.2695).abs() < 1e-3);
+        assert!(paper(4.0).smooth(0.0).x.abs() < 1e-3);
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let tr = paper(0.1);
+        let dt = 1e-5;
+        for k in 0..200 {
+            let t = 0.05 * k as f64;
+            let (lo, mid, hi) = (tr.smooth(t - dt), tr.smooth(t), tr.smooth(t + dt));
+            let v_fd = (hi.x - lo.x) / (2.0 * dt);
+            let a_fd = (hi.v - lo.v) / (2.0 * dt);
+            assert!((v_fd - mid.v).abs() < 1e-7, "t = {t}: {v_fd} vs {}", mid.v);
+            assert!((a_fd - mid.a).abs() < 1e-7, "t = {t}: {a_fd} vs {}", mid.a);
+        }
+    }
+
+    #[test]
+    fn bounded_by_k_v_and_about_k_a() {
+        let tr = paper(4.0);
+        let (mut v_max, mut a_max): (f64, f64) = (0.0, 0.0);
+        for k in 0..20_000 {
+            let r = tr.smooth(k as f64 * 1e-3);
+            v_max = v_max.max(r.v.abs());
+            a_max = a_max.max(r.a.abs());
+        }
+        assert!(v_max <= 1.2 && v_max > 1.1, "{v_max}");
+        assert!(a_max <= 0.81 && a_max > 0.7, "{a_max}");
+    }
+
+    #[test]
+    fn anti_sway_term_adds_k_theta() {
+        let tr = paper(0.1);
+        let (s, r) = (tr.smooth(1.0), tr.reference(1.0, 0.5, 0.1, -0.2));
+        assert!((r.x - s.x - 3.5 * 0.5).abs() < 1e-15);
+        assert!((r.v - s.v - 3.5 * 0.1).abs() < 1e-15);
+        assert!((r.a - s.a + 3.5 * 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_by_name() {
+        let bad = |p: TrajectoryParams| match Trajectory::new(p) {
+            Err(Error::Parameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let p = TrajectoryParams::PAPER;
+        assert_eq!(bad(TrajectoryParams { k_v: 0.0, ..p }), "k_v");
+        assert_eq!(bad(TrajectoryParams { k_a: -1.0, ..p }), "k_a");
+        assert_eq!(bad(TrajectoryParams { p_d: f64::NAN, ..p }), "P_d");
+        assert_eq!(
+            bad(TrajectoryParams {
+                epsilon: f64::INFINITY,
+                ..p
+            }),
+            "epsilon"
+        );
+        assert_eq!(bad(TrajectoryParams { k_theta: -0.1, ..p }), "k_theta");
+    }
+}

@@ -1,0 +1,194 @@
+//! Closed-loop behaviour of the controllers on the exact plant, through the
+//! reference runner (SPEC §5).
+
+use crane::control::{ControlOutput, ForceSource, Law, TdeSmc, TdeSmcParams};
+use crane::paper::{Case, Method, Outcome, simulate, simulate_with};
+use crane::runner::Coupling;
+use crane::trajectory::TrajectoryParams;
+
+fn proposed(epsilon: f64, lambda: f64, force_source: ForceSource) -> Law {
+    let params = TdeSmcParams {
+        lambda,
+        force_source,
+        trajectory: TrajectoryParams {
+            epsilon,
+            ..TrajectoryParams::PAPER
+        },
+        ..TdeSmcParams::PAPER
+    };
+    Law::TdeSmc(TdeSmc::new(params).unwrap())
+}
+
+fn peak_force(control: &[ControlOutput]) -> f64 {
+    control.iter().fold(0.0, |m, c| m.max(c.force.abs()))
+}
+
+/// Settled within the case's band, close to the target, no wild swing.
+fn assert_settles(o: &Outcome, what: &str) {
+    let m = o.metrics;
+    let t_s = m
+        .settling_time
+        .unwrap_or_else(|| panic!("{what}: never settles: {m:?}"));
+    assert!(t_s < 8.0, "{what}: {m:?}");
+    assert!(m.steady_state_error < 0.1, "{what}: {m:?}");
+    assert!(m.theta_max_deg < 20.0, "{what}: {m:?}");
+}
+
+#[test]
+fn tde_smc_settles_in_every_load_case_with_both_couplings() {
+    for case in [Case::Nominal, Case::LightShort, Case::HeavyLong] {
+        for method in [Method::ProposedPrinted, Method::ProposedReproduced] {
+            for coupling in Coupling::ALL {
+                let o = simulate(case, method, coupling).unwrap();
+                assert_settles(
+                    &o,
+                    &format!("{} {} {}", case.name(), method.name(), coupling.name()),
+                );
+                assert!(o.metrics.steady_state_error < 0.02);
+            }
+        }
+    }
+}
+
+#[test]
+fn tde_smc_rejects_the_paper_disturbance() {
+    for coupling in Coupling::ALL {
+        let o = simulate(Case::Disturbed, Method::ProposedReproduced, coupling).unwrap();
+        assert_settles(&o, coupling.name());
+    }
+}
+
+#[test]
+fn without_delay_both_force_sources_are_the_same_force() {
+    // Under Gauss–Seidel the plant applies exactly the controller's last output.
+    for case in [Case::Nominal, Case::HeavyLong] {
+        let run = |source| {
+            simulate_with(case, proposed(4.0, 35.0, source), Coupling::GaussSeidel).unwrap()
+        };
+        assert_eq!(
+            run(ForceSource::Applied).trace,
+            run(ForceSource::OwnOutput).trace
+        );
+    }
+}
+
+#[test]
+fn naive_pairing_diverges_under_jacobi_which_is_why_applied_is_the_default() {
+    // With one step of coupling delay the controller's previous output is not the
+    // force behind the measured acceleration: the estimate (8) feeds back on itself.
+    for case in [Case::Nominal, Case::HeavyLong] {
+        let diverged_by = |t_max: f64| match simulate_with(
+            case,
+            proposed(4.0, 35.0, ForceSource::OwnOutput),
+            Coupling::Jacobi,
+        ) {
+            Err(failure) => failure.t < t_max || peak_force(&failure.trace.control) > 1e4,
+            Ok(o) => {
+                let n = (t_max / 1e-3) as usize;
+                peak_force(&o.trace.control[..n]) > 1e4
+            }
+        };
+        assert!(diverged_by(0.2), "{}", case.name());
+        // The default pairing under the same coupling tracks like the delay-free loop.
+        let delayed = simulate_with(
+            case,
+            proposed(4.0, 35.0, ForceSource::Applied),
+            Coupling::Jacobi,
+        )
+        .unwrap();
+        let direct = simulate_with(
+            case,
+            proposed(4.0, 35.0, ForceSource::Applied),
+            Coupling::GaussSeidel,
+        )
+        .unwrap();
+        let (a, b) = (delayed.metrics, direct.metrics);
+        assert!(
+            (a.settling_time.unwrap() - b.settling_time.unwrap()).abs() <= 2e-3,
+            "{a:?} {b:?}"
+        );
+        assert!(
+            (a.theta_max_deg - b.theta_max_deg).abs() < 0.01,
+            "{a:?} {b:?}"
+        );
+    }
+}
+
+#[test]
+fn lambda_beyond_twice_the_cart_inertia_is_unstable() {
+    // The sampled TDE error obeys ε_{k+1} ≈ (1 − Λ/M_act) ε_k: stable for
+    // 0 < Λ < 2 M_act (M_act ≥ M = 24 kg). Λ = 60 violates it and diverges; Λ = 5,
+    // far below, still tracks (docs/reproduction.md scans the boundary).
+    for coupling in Coupling::ALL {
+        let unstable = simulate_with(
+            Case::Nominal,
+            proposed(4.0, 60.0, ForceSource::Applied),
+            coupling,
+        );
+        let diverged = match unstable {
+            Err(_) => true,
+            Ok(o) => o.metrics.settling_time.is_none() && peak_force(&o.trace.control) > 1e5,
+        };
+        assert!(diverged, "{}", coupling.name());
+        let slow_gain = simulate_with(
+            Case::Nominal,
+            proposed(4.0, 5.0, ForceSource::Applied),
+            coupling,
+        )
+        .unwrap();
+        assert_settles(&slow_gain, coupling.name());
+    }
+}
+
+#[test]
+fn wu_stops_short_of_the_target_under_friction() {
+    for coupling in Coupling::ALL {
+        let o = simulate(Case::Disturbed, Method::Wu, coupling).unwrap();
+        let end = o.trace.plant.last().unwrap().state;
+        assert_eq!(o.metrics.settling_time, None);
+        assert!((2.3..2.5).contains(&end.x), "at {} m after 20 s", end.x);
+        // tanh(50 ẋ) has no true stiction: the cart only creeps on, at under 3 cm/s.
+        assert!(end.v.abs() < 0.03, "still moving at {} m/s", end.v);
+        // Without friction the same law reaches the target.
+        let free = simulate(Case::Nominal, Method::Wu, coupling).unwrap();
+        assert!(free.metrics.steady_state_error < 1e-3, "{:?}", free.metrics);
+    }
+}
+
+#[test]
+fn wu_matches_the_independent_check_of_spec_section_4() {
+    // SPEC §4 quotes t_s of an independent implementation of reading R: 8.08, 9.60, 13.63 s.
+    for (case, t_s) in [
+        (Case::Nominal, 8.08),
+        (Case::LightShort, 9.60),
+        (Case::HeavyLong, 13.63),
+    ] {
+        let m = simulate(case, Method::Wu, Coupling::GaussSeidel)
+            .unwrap()
+            .metrics;
+        assert!(
+            (m.settling_time.unwrap() - t_s).abs() < 0.01,
+            "{}: {m:?}",
+            case.name()
+        );
+    }
+}
+
+#[test]
+fn every_method_and_case_runs_to_the_end_with_finite_samples() {
+    for case in Case::ALL {
+        for method in Method::ALL {
+            for coupling in Coupling::ALL {
+                let o = simulate(case, method, coupling).unwrap();
+                assert_eq!(o.trace.plant.len(), 20_001);
+                assert_eq!(o.trace.control.len(), 20_000);
+                assert!(
+                    o.trace
+                        .control
+                        .iter()
+                        .all(|c| c.force.is_finite() && c.x_ref.is_finite())
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! FMI 2.0 Co-Simulation FMU of the crane controller (TDE-SMC, Wu, Lei). Shell: the
+//! variable table and the `export_fmi2!` glue arrive with the FMU issue (see
+//! `docs/architecture.md`).
