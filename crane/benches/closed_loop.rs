@@ -2,7 +2,9 @@
 //! nominal crane, Gauss–Seidel coupling; and one plant step alone.
 //!
 //! `cargo bench -p crane --bench closed_loop` prints the medians; the cost per RK4
-//! sub-step is the closed-loop median / 200,000.
+//! sub-step is the closed-loop median / 200,000. `floor_800k_sincos` measures, in the
+//! same run, the 4 × 200,000 `sin_cos` evaluations that any RK4 of this crane needs:
+//! the compute floor the closed loop is compared against.
 
 use crane::paper::{Case, H, Method, STEPS};
 use crane::plant::Plant;
@@ -23,6 +25,17 @@ fn closed_loop(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    c.bench_function("floor_800k_sincos", |b| {
+        b.iter(|| {
+            let mut theta = black_box(0.1_f64);
+            for _ in 0..800_000 {
+                let (sin, cos) = theta.sin_cos();
+                theta += 1e-7 * (sin + cos);
+            }
+            theta
+        })
+    });
 
     c.bench_function("plant_step_1ms_10_substeps", |b| {
         let mut plant = Plant::new(Case::Disturbed.plant()).unwrap();

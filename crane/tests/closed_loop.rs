@@ -1,7 +1,9 @@
 //! Closed-loop behaviour of the controllers on the exact plant, through the
 //! reference runner (SPEC §5).
 
-use crane::control::{ControlOutput, ForceSource, Law, TdeSmc, TdeSmcParams};
+use crane::control::{
+    ControlOutput, ForceSource, Law, TdeSmc, TdeSmcParams, Wu, WuParams, WuReading,
+};
 use crane::paper::{Case, Method, Outcome, simulate, simulate_with};
 use crane::runner::Coupling;
 use crane::trajectory::TrajectoryParams;
@@ -156,18 +158,44 @@ fn wu_stops_short_of_the_target_under_friction() {
 }
 
 #[test]
-fn wu_matches_the_independent_check_of_spec_section_4() {
+fn wu_reading_r_matches_the_independent_check_of_spec_section_4() {
     // SPEC §4 quotes t_s of an independent implementation of reading R: 8.08, 9.60, 13.63 s.
+    let params = WuParams {
+        reading: WuReading::Product,
+        ..WuParams::PAPER
+    };
     for (case, t_s) in [
         (Case::Nominal, 8.08),
         (Case::LightShort, 9.60),
         (Case::HeavyLong, 13.63),
     ] {
-        let m = simulate(case, Method::Wu, Coupling::GaussSeidel)
+        let law = Law::Wu(Wu::new(params).unwrap());
+        let m = simulate_with(case, law, Coupling::GaussSeidel)
             .unwrap()
             .metrics;
         assert!(
             (m.settling_time.unwrap() - t_s).abs() < 0.01,
+            "{}: {m:?}",
+            case.name()
+        );
+    }
+}
+
+#[test]
+fn wu_default_reading_reproduces_the_papers_table_1() {
+    for case in [Case::Nominal, Case::LightShort, Case::HeavyLong] {
+        let m = simulate(case, Method::Wu, Coupling::GaussSeidel)
+            .unwrap()
+            .metrics;
+        let paper = Method::Wu.published(case);
+        let t_s = m.settling_time.unwrap();
+        assert!(
+            (t_s - paper.settling_time.unwrap()).abs() < 0.15,
+            "{}: {m:?}",
+            case.name()
+        );
+        assert!(
+            (m.theta_max_deg - paper.theta_max_deg).abs() < 0.1,
             "{}: {m:?}",
             case.name()
         );

@@ -2,21 +2,34 @@
 //! reconstructed as a partial feedback linearisation with a super-twisting term,
 //! with the *nominal* model (SPEC §4; reasoning in `docs/baselines.md`).
 //!
-//! With `q1 = x − P_d`, `q2 = θ`, `p1 = ẋ`, `p2 = θ̇`:
+//! With `q1 = x − P_d`, `q2 = θ`, `p1 = ẋ`, `p2 = θ̇`, an outer law `u = −(P + D)` and
 //!
 //! ```text
-//! χ  = α1 q1 − α2 L sin q2
-//! χ̇  = α1 p1 − α2 L p2 cos q2
-//! s  = k_p χ + k_d χ̇                                   (assumed: the paper never defines s)
-//! F  = (M + m sin²q2)(−k_p χ − k_d χ̇) − m sin q2 (g cos q2 + L p2²)
-//!      − k1 |s|^½ sgn(s) − k2 ∫₀ᵗ sgn(s) dτ
+//! reading G (default): P = k_p α1 q1 − α2 L sin q2,      D = k_d α1 p1 − α2 L p2 cos q2,
+//!                      s = P / k_p + D / k_d
+//! reading R (SPEC §4): P = k_p (α1 q1 − α2 L sin q2),    D = k_d (α1 p1 − α2 L p2 cos q2),
+//!                      s = P + D
+//! F = (M + m sin²q2) u − m sin q2 (g cos q2 + L p2²) − k1 |s|^½ sgn(s) − k2 ∫₀ᵗ sgn(s) dτ
 //! ```
 //!
+//! The paper never defines `s`; both choices are assumptions. Neither reading
+//! reproduces the paper's Lei numbers; G, with the gains on the cart terms only, comes
+//! closest over the four cases (`docs/reproduction.md`, section F; `docs/baselines.md`).
 //! `∫ sgn(s)` is integrated by the trapezoidal rule over the samples.
 
 use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
 use crate::error::{Error, finite_parameter, non_negative, positive};
 use crate::plant::CraneParams;
+
+/// Which reading of the printed law (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LeiReading {
+    /// Reading G: `k_p`, `k_d` multiply the cart terms only (default).
+    #[default]
+    GainsOnCart,
+    /// Reading R of SPEC §4: `k_p`, `k_d` multiply `χ`, `χ̇`.
+    GainsOnChi,
+}
 
 /// Gains and nominal model of the Lei law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +50,8 @@ pub struct LeiParams {
     pub alpha1: f64,
     /// `α2` [-].
     pub alpha2: f64,
+    /// Reading of the printed law.
+    pub reading: LeiReading,
 }
 
 impl LeiParams {
@@ -51,9 +66,11 @@ impl LeiParams {
         k_d: 2.65,
         alpha1: 1.0,
         alpha2: 3.2,
+        reading: LeiReading::GainsOnCart,
     };
 
-    /// Checks the model, `k_p, k_d, α1 > 0`, `k1, k2, α2 ≥ 0`, `P_d` finite.
+    /// Checks the model, `k_p, k_d, α1 > 0`, `k1, k2 ≥ 0`, `P_d, α2` finite (a negative
+    /// `α2` is the `+α2` reading).
     pub fn validate(&self) -> Result<(), Error> {
         self.model.validate_as_nominal()?;
         finite_parameter("P_d", self.p_d)?;
@@ -62,7 +79,7 @@ impl LeiParams {
         positive("k_p", self.k_p)?;
         positive("k_d", self.k_d)?;
         positive("alpha1", self.alpha1)?;
-        non_negative("alpha2", self.alpha2)?;
+        finite_parameter("alpha2", self.alpha2)?;
         Ok(())
     }
 }
@@ -76,6 +93,11 @@ pub struct Lei {
 }
 
 impl Lei {
+    /// The gains and model.
+    pub fn params(&self) -> &LeiParams {
+        &self.params
+    }
+
     /// Refuses invalid gains.
     pub fn new(params: LeiParams) -> Result<Self, Error> {
         params.validate()?;
@@ -85,30 +107,46 @@ impl Lei {
             sgn_integral: Integral::default(),
         })
     }
+
+    /// The outer law `u` [m/s²] and the surface `s` (module docs), memoryless.
+    pub fn outer(&self, y: &Measurement) -> (f64, f64) {
+        let LeiParams {
+            model,
+            p_d,
+            k_p,
+            k_d,
+            alpha1,
+            alpha2,
+            reading,
+            ..
+        } = self.params;
+        let l = model.cable_length;
+        let (sin, cos) = y.theta.sin_cos();
+        let (swing, swing_rate) = (alpha2 * l * sin, alpha2 * l * y.omega * cos);
+        let (p, d, s) = match reading {
+            LeiReading::GainsOnCart => {
+                let p = k_p * alpha1 * (y.x - p_d) - swing;
+                let d = k_d * alpha1 * y.v - swing_rate;
+                (p, d, p / k_p + d / k_d)
+            }
+            LeiReading::GainsOnChi => {
+                let p = k_p * (alpha1 * (y.x - p_d) - swing);
+                let d = k_d * (alpha1 * y.v - swing_rate);
+                (p, d, p + d)
+            }
+        };
+        (-(p + d), s)
+    }
 }
 
 impl Controller for Lei {
     fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
         y.validate()?;
-        let LeiParams {
-            model,
-            p_d,
-            k1,
-            k2,
-            k_p,
-            k_d,
-            alpha1,
-            alpha2,
-        } = self.params;
         let dt = self.clock.elapsed(t)?;
-        let l = model.cable_length;
-        let (sin, cos) = y.theta.sin_cos();
-        let chi = alpha1 * (y.x - p_d) - alpha2 * l * sin;
-        let chi_dot = alpha1 * y.v - alpha2 * l * y.omega * cos;
-        let s = k_p * chi + k_d * chi_dot;
+        let LeiParams { model, k1, k2, .. } = self.params;
+        let (u, s) = self.outer(y);
         let sgn_integral = self.sgn_integral.peek(dt, sgn(s));
         let observer = -k2 * sgn_integral;
-        let u = -k_p * chi - k_d * chi_dot;
         let force = finite_force(
             model.feedback_linearising_force(y.theta, y.omega, u) - k1 * s.abs().sqrt() * sgn(s)
                 + observer,
@@ -116,6 +154,7 @@ impl Controller for Lei {
 
         self.clock.tick(t);
         self.sgn_integral.commit(sgn_integral, sgn(s));
+        let p_d = self.params.p_d;
         Ok(ControlOutput {
             force,
             x_ref: p_d,

@@ -14,7 +14,7 @@ mod lei;
 mod tde_smc;
 mod wu;
 
-pub use lei::{Lei, LeiParams};
+pub use lei::{Lei, LeiParams, LeiReading};
 pub use tde_smc::{ForceSource, TdeSmc, TdeSmcParams};
 pub use wu::{Wu, WuParams, WuReading};
 
@@ -69,7 +69,7 @@ pub struct ControlOutput {
     pub x_ref: f64,
     /// Tracking error `e = x − x_r` [m].
     pub e: f64,
-    /// Sliding variable `s` [m/s] (Wu: `ξ̇`, Lei: its surface).
+    /// Sliding variable `s` (TDE-SMC: eq. 11 [m/s]; Wu: `ξ` [m]; Lei: its `s`).
     pub s: f64,
     /// Lumped-disturbance estimate `Ñ` [N] (Wu: 0, Lei: its integral term).
     pub n_hat: f64,

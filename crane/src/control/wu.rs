@@ -5,10 +5,16 @@
 //! ```text
 //! ξ  = x − P_d − λ ∫₀ᵗ sinθ dτ − k_E sinθ
 //! ξ̇  = ẋ − λ sinθ − k_E θ̇ cosθ
-//! u  = −k_d k_p ξ̇ − k_p ξ + λ θ̇ cosθ                                 (reading R, default)
-//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ + λ θ̇ cosθ         (reading B)
+//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ]
+//!      − [k_p (x − P_d − λ ∫₀ᵗ sinθ dτ) − k_E sinθ] + λ θ̇ cosθ            (reading L, default)
+//! u  = −k_d k_p ξ̇ − k_p ξ + λ θ̇ cosθ                                 (reading R, SPEC §4)
+//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ + λ θ̇ cosθ         (reading B, SPEC §4)
 //! F  = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²)
 //! ```
+//!
+//! Reading L is the printed text with every lost sign read as a minus and both brackets
+//! placed as printed; it matches the paper's Table 1 and 2 in every case (measured in
+//! `docs/reproduction.md`, section E).
 //!
 //! `M, m, L, g` are the controller's nominal model, fixed while the plant changes:
 //! that is why the law degrades off-nominal. It regulates to `P_d` (no trajectory)
@@ -19,13 +25,15 @@ use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_forc
 use crate::error::{Error, finite_parameter, positive};
 use crate::plant::CraneParams;
 
-/// Where the printed law's lost bracket goes (SPEC §4).
+/// Where the printed law's lost signs and brackets go (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum WuReading {
-    /// `−k_d k_p ξ̇` (reading R): the only reading that settles near the paper's time.
+    /// Reading L: every lost sign a minus, brackets as printed (default).
     #[default]
+    Literal,
+    /// Reading R of SPEC §4: `−k_d k_p ξ̇ − k_p ξ`.
     Product,
-    /// `−k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ]` (reading B).
+    /// Reading B of SPEC §4: `−k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ`.
     Split,
 }
 
@@ -57,7 +65,7 @@ impl WuParams {
         k_e: 1.4,
         k_p: 0.3,
         lambda: 1.8,
-        reading: WuReading::Product,
+        reading: WuReading::Literal,
     };
 
     /// Checks the model and `k_d, k_E, k_p, λ > 0`, `P_d` finite.
@@ -92,9 +100,9 @@ impl Wu {
     }
 }
 
-impl Controller for Wu {
-    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
-        y.validate()?;
+impl Wu {
+    /// The law itself, memoryless given `∫₀ᵗ sinθ dτ`: `(F, ξ)`.
+    pub fn law(&self, y: &Measurement, sin_integral: f64) -> (f64, f64) {
         let WuParams {
             model,
             p_d,
@@ -104,20 +112,34 @@ impl Controller for Wu {
             lambda,
             reading,
         } = self.params;
-        let dt = self.clock.elapsed(t)?;
         let (sin, cos) = y.theta.sin_cos();
-        let sin_integral = self.sin_integral.peek(dt, sin);
         let xi = y.x - p_d - lambda * sin_integral - k_e * sin;
         let xi_dot = y.v - lambda * sin - k_e * y.omega * cos;
-        let damping = match reading {
-            WuReading::Product => k_d * k_p * xi_dot,
-            WuReading::Split => k_d * (k_p * (y.v - lambda * sin) - k_e * y.omega * cos),
-        };
-        let u = -damping - k_p * xi + lambda * y.omega * cos;
-        let force = finite_force(model.feedback_linearising_force(y.theta, y.omega, u))?;
+        let split_damping = k_d * (k_p * (y.v - lambda * sin) - k_e * y.omega * cos);
+        let u = lambda * y.omega * cos
+            - match reading {
+                WuReading::Literal => {
+                    split_damping + k_p * (y.x - p_d - lambda * sin_integral) - k_e * sin
+                }
+                WuReading::Product => k_d * k_p * xi_dot + k_p * xi,
+                WuReading::Split => split_damping + k_p * xi,
+            };
+        (model.feedback_linearising_force(y.theta, y.omega, u), xi)
+    }
+}
+
+impl Controller for Wu {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        y.validate()?;
+        let dt = self.clock.elapsed(t)?;
+        let sin = y.theta.sin();
+        let sin_integral = self.sin_integral.peek(dt, sin);
+        let (force, xi) = self.law(y, sin_integral);
+        let force = finite_force(force)?;
 
         self.clock.tick(t);
         self.sin_integral.commit(sin_integral, sin);
+        let p_d = self.params.p_d;
         Ok(ControlOutput {
             force,
             x_ref: p_d,
