@@ -93,10 +93,12 @@ impl CraneParams {
             gravity: g,
         } = *self;
         let (sin, cos) = s.theta.sin_cos();
-        let x_dd = (force + d1 + m * l * s.omega * s.omega * sin + m * g * sin * cos
-            - cos * d2 / l)
+        // The reciprocals do not depend on the state: the CPU computes them while the
+        // sine and cosine are evaluated, off the critical path of the RK4 stages.
+        let (inv_l, inv_ml) = (1.0 / l, 1.0 / (m * l));
+        let x_dd = (force + d1 + m * sin * (l * s.omega * s.omega + g * cos) - cos * d2 * inv_l)
             / (big_m + m * sin * sin);
-        let theta_dd = (d2 / (m * l) - cos * x_dd - g * sin) / l;
+        let theta_dd = (d2 * inv_ml - cos * x_dd - g * sin) * inv_l;
         (x_dd, theta_dd)
     }
 

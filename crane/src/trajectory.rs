@@ -7,8 +7,9 @@
 //! ẍ_r  = k_a · (sech²(a) − sech²(a − b)) + k_θ θ̇
 //! ```
 //!
-//! `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2` (with `|a| − |a − b| = ±b` taken exactly) and `sech z = 2e^(−|z|)/(1 + e^(−2|z|))`
-//! keep every term finite for any `t ≥ 0` (t = 1e6 s included). As `t → ∞`,
+//! `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2` (with `|a| − |a − b| = ±b` taken
+//! exactly), and `tanh`, `sech²` from the same `e^(−2|z|)`, keep every term finite for
+//! any `t ≥ 0` (t = 1e6 s included). As `t → ∞`,
 //! `x_r → P_d` (plus the anti-sway term). The smooth part moves at most at `k_v` m/s
 //! with at most about `k_a` m/s².
 
@@ -74,25 +75,27 @@ pub struct Trajectory {
     params: TrajectoryParams,
 }
 
-/// `ln(cosh(a) / cosh(a − b))` without overflow or cancellation, from
-/// `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2`: when `a` and `a − b` have the same
-/// sign, `|a| − |a − b| = ±b` exactly, so the result stays accurate at any `t`.
-fn ln_cosh_ratio(a: f64, b: f64) -> f64 {
-    let c = a - b;
-    let lead = if a.signum() == c.signum() {
-        a.signum() * b
-    } else {
-        a.abs() - c.abs()
-    };
-    let tail = |z: f64| (-2.0 * z.abs()).exp().ln_1p();
-    lead + tail(a) - tail(c)
+/// `ln cosh z`, `tanh z` and `sech² z` from one exponential, `q = e^(−2|z|) ∈ (0, 1]`:
+/// `ln cosh z = |z| − ln 2 + ln(1 + q)` (returned without `|z| − ln 2`, which the caller
+/// takes exactly), `tanh z = ±(1 − q)/(1 + q)`, `sech² z = 4q / (1 + q)²`. Nothing
+/// overflows for any `z`.
+#[derive(Clone, Copy)]
+struct Hyperbolic {
+    ln_cosh_tail: f64,
+    tanh: f64,
+    sech2: f64,
 }
 
-/// `sech² z` without overflow.
-fn sech2(z: f64) -> f64 {
-    let e = (-z.abs()).exp();
-    let sech = 2.0 * e / (1.0 + e * e);
-    sech * sech
+impl Hyperbolic {
+    fn of(z: f64) -> Self {
+        let q = (-2.0 * z.abs()).exp();
+        let inv = 1.0 / (1.0 + q);
+        Self {
+            ln_cosh_tail: q.ln_1p(),
+            tanh: (1.0 - q) * inv * z.signum(),
+            sech2: 4.0 * q * inv * inv,
+        }
+    }
 }
 
 impl Trajectory {
@@ -118,10 +121,19 @@ impl Trajectory {
         } = self.params;
         let a = 2.0 * k_a * t / k_v - epsilon;
         let b = 2.0 * p_d * k_a / (k_v * k_v);
+        let c = a - b;
+        let (ha, hc) = (Hyperbolic::of(a), Hyperbolic::of(c));
+        // |a| − |a − b| is ±b exactly when a and a − b have the same sign: no cancellation.
+        let lead = if a.signum() == c.signum() {
+            a.signum() * b
+        } else {
+            a.abs() - c.abs()
+        };
+        let ln_cosh_ratio = lead + ha.ln_cosh_tail - hc.ln_cosh_tail;
         Reference {
-            x: 0.5 * p_d + k_v * k_v / (4.0 * k_a) * ln_cosh_ratio(a, b),
-            v: 0.5 * k_v * (a.tanh() - (a - b).tanh()),
-            a: k_a * (sech2(a) - sech2(a - b)),
+            x: 0.5 * p_d + k_v * k_v / (4.0 * k_a) * ln_cosh_ratio,
+            v: 0.5 * k_v * (ha.tanh - hc.tanh),
+            a: k_a * (ha.sech2 - hc.sech2),
         }
     }
 

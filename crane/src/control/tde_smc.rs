@@ -23,9 +23,12 @@
 //! The reference is eq. (23) ([`crate::trajectory`]), with `∫θ` integrated by the
 //! trapezoidal rule over the samples.
 //!
-//! Lemma 1 asks `|1 − M_act/Λ| < 1`, i.e. `Λ > M_act/2`. The controller does not know
-//! `M_act`, so it cannot refuse a `Λ` that violates it; the tests show that such a `Λ`
-//! makes the loop unstable.
+//! Lemma 1 (printed `1 Λ M a c t < 1`) reads `|1 − Λ/M_act| < 1`, i.e.
+//! `0 < Λ < 2 M_act`: the sampled estimation error obeys
+//! `ε_(k+1) ≈ (1 − Λ/M_act) ε_k`. (SPEC §2 writes the inverse, `Λ > M_act/2`; the scan in
+//! `docs/reproduction.md`, section H, measures the boundary just below `2M`.) The
+//! controller does not know `M_act`, so it cannot refuse a `Λ` that violates it; the
+//! tests show that such a `Λ` makes the loop diverge.
 
 use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
 use crate::error::{Error, non_negative, positive};
