@@ -48,14 +48,14 @@ fn ts(t: Option<f64>) -> String {
 }
 
 /// Where the explanation of a gap in `method`'s `metric` stands.
-fn note(method: Method, case: Case, metric: &str) -> &'static str {
-    match (method, case, metric) {
-        (Method::ProposedPrinted, ..) => "A",
-        (Method::ProposedReproduced, _, "θ_max") => "B",
-        (Method::ProposedReproduced, _, "M_p") => "C",
-        (Method::ProposedReproduced, ..) => "D",
-        (Method::Wu, ..) => "E",
-        (Method::Lei, ..) => "F",
+fn note(method: Method, metric: &str) -> &'static str {
+    match (method, metric) {
+        (Method::Wu, _) => "E",
+        (Method::Lei, _) => "F",
+        (_, "M_p") => "C",
+        (_, "E_ss") => "D",
+        (Method::ProposedPrinted, _) => "A",
+        (Method::ProposedReproduced, _) => "B",
     }
 }
 
@@ -66,7 +66,7 @@ fn row(out: &mut String, case: Case, method: Method, m: &Metrics, p: &Published,
         let paper_s = paper.map_or("–".into(), |v| format!("{v:.digits$}"));
         let flag = match (ours, paper) {
             (Some(o), Some(p)) if is_gap(metric, o, p) => {
-                format!(" [{}]", note(method, case, metric))
+                format!(" [{}]", note(method, metric))
             }
             _ => String::new(),
         };
@@ -280,61 +280,69 @@ fn reference_peak_acceleration(k_a: f64) -> f64 {
 fn explain_reference_overshoot(out: &mut String, runs: &[(Case, Method, Outcome)]) {
     let _ = writeln!(
         out,
-        "\n### C. ϵ = 4: the overshoot is the reference's own, from the anti-sway term `k_θ ∫θ`\n\n\
-         The cart tracks `x_r`, and `x_r` itself passes `P_d` when `k_θ ∫θ dτ` has not yet \
-         returned to 0:\n\n\
-         | case | max x_r − P_d (m) | max x − P_d (m) | M_p ours (%) | M_p paper (%) |\n|---|---|---|---|---|"
+        "\n### C. The proposed controller's overshoot is the reference's own, from `k_θ ∫θ`\n\n\
+         The cart tracks `x_r`, and `x_r` itself passes `P_d` when the anti-sway term \
+         `k_θ ∫θ dτ` has not returned to 0 by the end of the move:\n\n\
+         | case | method | max x_r − P_d (m) | max x − P_d (m) | M_p ours (%) | M_p paper (%) |\n|---|---|---|---|---|---|"
     );
     for case in [Case::Nominal, Case::LightShort, Case::HeavyLong] {
-        let o = find(runs, case, Method::ProposedReproduced);
-        let r = o
-            .trace
-            .control
-            .iter()
-            .fold(f64::NEG_INFINITY, |m, c| m.max(c.x_ref))
-            - 3.0;
-        let x = o
-            .trace
-            .plant
-            .iter()
-            .fold(f64::NEG_INFINITY, |m, y| m.max(y.state.x))
-            - 3.0;
-        let _ = writeln!(
-            out,
-            "| {} | {r:.4} | {x:.4} | {:.2} | {:.2} |",
-            case.name(),
-            o.metrics.overshoot,
-            Method::ProposedReproduced
-                .published(case)
-                .overshoot
-                .unwrap()
-        );
+        for method in [Method::ProposedPrinted, Method::ProposedReproduced] {
+            let o = find(runs, case, method);
+            let r_max = o
+                .trace
+                .control
+                .iter()
+                .fold(f64::NEG_INFINITY, |m, c| m.max(c.x_ref));
+            let x_max = o
+                .trace
+                .plant
+                .iter()
+                .fold(f64::NEG_INFINITY, |m, y| m.max(y.state.x));
+            let _ = writeln!(
+                out,
+                "| {} | {} | {:.4} | {:.4} | {:.2} | {:.2} |",
+                case.name(),
+                method.name(),
+                r_max - 3.0,
+                x_max - 3.0,
+                o.metrics.overshoot,
+                method.published(case).overshoot.unwrap()
+            );
+        }
     }
     let _ = writeln!(
         out,
-        "\nThe overshoot grows with the swing the move excites (heavy-long swings most), \
-         so it shares the cause of section B: the paper's smaller swing would leave a smaller \
-         `∫θ` and a smaller overshoot."
+        "\nThe overshoot grows with the swing the move excites (heavy-long swings most), so it \
+         shares the cause of section B: the paper's smaller swing would leave a smaller `∫θ` \
+         and a smaller overshoot."
     );
 }
 
 fn explain_disturbed_offset(out: &mut String, runs: &[(Case, Method, Outcome)]) {
-    let o = find(runs, Case::Disturbed, Method::ProposedReproduced);
-    let last = o.trace.control.last().unwrap();
-    let end = o.trace.plant.last().unwrap().state;
     let _ = writeln!(
         out,
-        "\n### D. ϵ = 4, disturbed: the steady-state error is the anti-sway term's offset\n\n\
+        "\n### D. The proposed controller's steady-state error under disturbance is the \
+         anti-sway term's offset\n\n\
          Under payload drag the rope trails during the move, so `∫θ` does not return to 0 and \
-         `x_r` ends at `P_d + k_θ ∫θ`. Measured at 20 s: `x_r − P_d = {off:.4} m`, \
-         `x − x_r = {e:.2e} m`, so `E_ss = {ess:.4} m` is almost all offset (paper: 0.09 m, the \
-         same mechanism with its different swing history). TDE cancels the friction: the \
-         tracking error itself is tiny, and the cart has nearly stopped (`ẋ = {v:.1e} m/s`).",
-        off = last.x_ref - 3.0,
-        e = last.e,
-        ess = o.metrics.steady_state_error,
-        v = end.v,
+         `x_r` ends at `P_d + k_θ ∫θ`. TDE cancels the friction: the cart sits on its \
+         reference. Measured at 20 s (paper: `E_ss` = 0.09 m, the same mechanism with its \
+         different swing history):\n\n\
+         | method | x_r − P_d (m) | x − x_r (m) | ẋ (m/s) | E_ss ours (m) |\n|---|---|---|---|---|"
     );
+    for method in [Method::ProposedPrinted, Method::ProposedReproduced] {
+        let o = find(runs, Case::Disturbed, method);
+        let last = o.trace.control.last().unwrap();
+        let end = o.trace.plant.last().unwrap().state;
+        let _ = writeln!(
+            out,
+            "| {} | {:.4} | {:.1e} | {:.1e} | {:.4} |",
+            method.name(),
+            last.x_ref - 3.0,
+            last.e,
+            end.v,
+            o.metrics.steady_state_error
+        );
+    }
 }
 
 /// A baseline variant: a label and the controller it gives on a case.
@@ -552,7 +560,8 @@ fn lei_law(params: LeiParams) -> Law {
     Law::Lei(Lei::new(params).unwrap())
 }
 
-fn explain_lei(out: &mut String) {
+fn explain_lei(out: &mut String, runs: &[(Case, Method, Outcome)]) {
+    let lei = find(runs, Case::Disturbed, Method::Lei);
     let _ = writeln!(
         out,
         "\n### F. Lei et al.: no reading found reproduces the paper\n\n\
@@ -598,7 +607,13 @@ fn explain_lei(out: &mut String) {
          large swing and some overshoot — but not its numbers; reading R is far slower. The \
          super-twisting term (a few newtons against `M·u`) hardly moves either, and the \
          `+α2` reading is unstable (its slowest pole below has a positive real part). We ship \
-         G as the closest and say plainly that Lei et al. is not reproduced."
+         G as the closest and say plainly that Lei et al. is not reproduced.\n\n\
+         The paper's disturbed `E_ss = 0.10 m` is out of reach of any stable law with position \
+         feedback on this friction model: `5 tanh(50 ẋ)` vanishes at rest, so the cart keeps \
+         creeping to the target. Reading G is {e:.4} m from it at 20 s, at {v:.1e} m/s; Wu \
+         stops short only because its force falls below the Coulomb level first (section E).",
+        e = lei.metrics.steady_state_error,
+        v = lei.trace.plant.last().unwrap().state.v,
     );
     poles_table(
         out,
@@ -778,7 +793,7 @@ fn report() -> String {
     explain_reference_overshoot(&mut out, &runs);
     explain_disturbed_offset(&mut out, &runs);
     explain_wu(&mut out, &runs);
-    explain_lei(&mut out);
+    explain_lei(&mut out, &runs);
     epsilon_scan(&mut out);
     lambda_scan(&mut out);
     force_pairing(&mut out);
