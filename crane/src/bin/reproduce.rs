@@ -611,7 +611,8 @@ fn explain_lei(out: &mut String, runs: &[(Case, Method, Outcome)]) {
          The paper's disturbed `E_ss = 0.10 m` is out of reach of any stable law with position \
          feedback on this friction model: `5 tanh(50 ẋ)` vanishes at rest, so the cart keeps \
          creeping to the target. Reading G is {e:.4} m from it at 20 s, at {v:.1e} m/s; Wu \
-         stops short only because its force falls below the Coulomb level first (section E).",
+         is still short at 20 s only because its force near the target is below the Coulomb \
+         level, so it creeps far more slowly (section E).",
         e = lei.metrics.steady_state_error,
         v = lei.trace.plant.last().unwrap().state.v,
     );
