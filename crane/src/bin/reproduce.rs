@@ -348,22 +348,21 @@ fn explain_disturbed_offset(out: &mut String, runs: &[(Case, Method, Outcome)]) 
 /// A baseline variant: a label and the controller it gives on a case.
 type Variant = (&'static str, fn(Case) -> Law);
 
-fn wu_with(reading: WuReading, true_model: bool) -> impl Fn(Case) -> Law {
-    move |case| {
-        let model = if true_model {
-            case.plant().params
-        } else {
-            WuParams::PAPER.model
-        };
-        Law::Wu(
-            Wu::new(WuParams {
-                reading,
-                model,
-                ..WuParams::PAPER
-            })
-            .unwrap(),
-        )
-    }
+/// Wu's law in `reading`, with the nominal model or the true one of `case`.
+fn wu_law(reading: WuReading, true_model: bool, case: Case) -> Law {
+    let model = if true_model {
+        case.plant().params
+    } else {
+        WuParams::PAPER.model
+    };
+    Law::Wu(
+        Wu::new(WuParams {
+            reading,
+            model,
+            ..WuParams::PAPER
+        })
+        .unwrap(),
+    )
 }
 
 fn variants_table(out: &mut String, variants: &[Variant], method: Method) {
@@ -428,20 +427,20 @@ fn explain_wu(out: &mut String, runs: &[(Case, Method, Outcome)]) {
     );
     let variants: [Variant; 5] = [
         ("L: literal (default)", |c| {
-            wu_with(WuReading::Literal, false)(c)
+            wu_law(WuReading::Literal, false, c)
         }),
         ("R: −k_d k_p ξ̇ − k_p ξ", |c| {
-            wu_with(WuReading::Product, false)(c)
+            wu_law(WuReading::Product, false, c)
         }),
         (
             "B: −k_d [k_p(ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ",
-            |c| wu_with(WuReading::Split, false)(c),
+            |c| wu_law(WuReading::Split, false, c),
         ),
         ("L with the true m, L", |c| {
-            wu_with(WuReading::Literal, true)(c)
+            wu_law(WuReading::Literal, true, c)
         }),
         ("R with the true m, L", |c| {
-            wu_with(WuReading::Product, true)(c)
+            wu_law(WuReading::Product, true, c)
         }),
     ];
     variants_table(out, &variants, Method::Wu);
@@ -464,8 +463,8 @@ fn explain_wu(out: &mut String, runs: &[(Case, Method, Outcome)]) {
     poles_table(
         out,
         &[
-            ("L", &|c| wu_with(WuReading::Literal, false)(c)),
-            ("R", &|c| wu_with(WuReading::Product, false)(c)),
+            ("L", |c| wu_law(WuReading::Literal, false, c)),
+            ("R", |c| wu_law(WuReading::Product, false, c)),
         ],
         Method::Wu,
     );
@@ -520,7 +519,7 @@ fn slowest_pole(case: Case, law: &Law) -> nalgebra::Complex<f64> {
         .unwrap()
 }
 
-fn poles_table(out: &mut String, readings: &[(&str, &dyn Fn(Case) -> Law)], method: Method) {
+fn poles_table(out: &mut String, readings: &[Variant], method: Method) {
     let _ = writeln!(
         out,
         "\nWhy the times are what they are: the slowest pole `σ` of each reading's closed loop, \
@@ -619,14 +618,14 @@ fn explain_lei(out: &mut String, runs: &[(Case, Method, Outcome)]) {
     poles_table(
         out,
         &[
-            ("G", &|_| lei_law(LeiParams::PAPER)),
-            ("G with +α2", &|_| {
+            ("G", |_| lei_law(LeiParams::PAPER)),
+            ("G with +α2", |_| {
                 lei_law(LeiParams {
                     alpha2: -3.2,
                     ..LeiParams::PAPER
                 })
             }),
-            ("R", &|_| {
+            ("R", |_| {
                 lei_law(LeiParams {
                     reading: LeiReading::GainsOnChi,
                     ..LeiParams::PAPER
