@@ -1,2 +1,247 @@
-//! FMI 2.0 Co-Simulation FMU of the crane plant. Shell: the variable table and the
-//! `export_fmi2!` glue arrive with the FMU issue (see `docs/architecture.md`).
+//! FMI 2.0 Co-Simulation FMU of the crane plant: the variable table and the glue to
+//! [`crane::plant`], where the equations live.
+//!
+//! `doStep(t, h)` integrates the exact nonlinear crane over `[t, t + h]` with the
+//! input force `F` and the external disturbances held constant (zero-order hold), by
+//! RK4 with `ceil(h / h_max)` equal sub-steps, so it lands exactly on `t + h`. The
+//! outputs are states (no direct feedthrough): `x, v, theta, omega`, the force
+//! integrated over the last step `F_applied` (what the TDE needs under any coupling),
+//! and the total disturbances `d1, d2` at the end of the step.
+
+use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
+use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
+use fmi2_export::{Model, real_input, real_output, real_parameter};
+
+/// The plant FMU's data: parameters, inputs and, after initialisation, the plant.
+#[derive(Clone, Debug, Default)]
+pub struct PlantFmu {
+    config: PlantConfig,
+    force: f64,
+    d1_ext: f64,
+    d2_ext: f64,
+    plant: Option<Plant>,
+}
+
+impl PlantFmu {
+    /// The outputs: the plant's, or before initialisation those of the initial state.
+    fn outputs(&self) -> PlantOutputs {
+        match &self.plant {
+            Some(plant) => *plant.outputs(),
+            None => {
+                let c = &self.config;
+                let (d1, d2) = c.disturbance.evaluate(&c.params, &c.initial);
+                PlantOutputs {
+                    state: c.initial,
+                    f_applied: 0.0,
+                    d1: d1 + self.d1_ext,
+                    d2: d2 + self.d2_ext,
+                }
+            }
+        }
+    }
+}
+
+const DISTURBANCES: &[(&str, &str)] = &[
+    (
+        "none",
+        "No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext)",
+    ),
+    ("paper", "Friction and drag of the paper's section 6.4"),
+];
+
+static VARIABLES: [Variable<PlantFmu>; 20] = [
+    real_parameter!(
+        0,
+        "M",
+        "Cart mass M",
+        Some("kg"),
+        Some(1e-3),
+        Some(1e6),
+        config.params.cart_mass
+    ),
+    real_parameter!(
+        1,
+        "m",
+        "Payload mass m",
+        Some("kg"),
+        Some(1e-3),
+        Some(1e6),
+        config.params.payload_mass
+    ),
+    real_parameter!(
+        2,
+        "L",
+        "Cable length L",
+        Some("m"),
+        Some(1e-2),
+        Some(1e3),
+        config.params.cable_length
+    ),
+    real_parameter!(
+        3,
+        "g",
+        "Gravitational acceleration g",
+        Some("m/s2"),
+        Some(1e-2),
+        Some(1e3),
+        config.params.gravity
+    ),
+    Variable {
+        vr: 4,
+        name: "disturbance",
+        description: "State-dependent disturbance model",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        ty: Type::Enumeration {
+            name: "Disturbance",
+            items: DISTURBANCES,
+        },
+        get: |m| {
+            Value::Integer(match m.config.disturbance {
+                DisturbanceModel::None => 1,
+                DisturbanceModel::Paper => 2,
+            })
+        },
+        set: Some(|m, v| {
+            m.config.disturbance = match v {
+                Value::Integer(2) => DisturbanceModel::Paper,
+                _ => DisturbanceModel::None,
+            }
+        }),
+    },
+    real_parameter!(
+        5,
+        "x0",
+        "Initial cart position",
+        Some("m"),
+        None,
+        None,
+        config.initial.x
+    ),
+    real_parameter!(
+        6,
+        "v0",
+        "Initial cart velocity",
+        Some("m/s"),
+        None,
+        None,
+        config.initial.v
+    ),
+    real_parameter!(
+        7,
+        "theta0",
+        "Initial swing angle (0 = hanging down)",
+        Some("rad"),
+        None,
+        None,
+        config.initial.theta
+    ),
+    real_parameter!(
+        8,
+        "omega0",
+        "Initial swing rate",
+        Some("rad/s"),
+        None,
+        None,
+        config.initial.omega
+    ),
+    real_parameter!(
+        9,
+        "h_max",
+        "Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps",
+        Some("s"),
+        Some(1e-7),
+        Some(PlantConfig::MAX_H_MAX),
+        config.h_max
+    ),
+    real_input!(
+        10,
+        "F",
+        "Force on the cart, held over the step",
+        Some("N"),
+        force
+    ),
+    real_input!(
+        11,
+        "d1_ext",
+        "External matched disturbance on the cart",
+        Some("N"),
+        d1_ext
+    ),
+    real_input!(
+        12,
+        "d2_ext",
+        "External mismatched disturbance on the swing",
+        Some("N.m"),
+        d2_ext
+    ),
+    real_output!(20, "x", "Cart position", Some("m"), |m: &PlantFmu| m
+        .outputs()
+        .state
+        .x),
+    real_output!(21, "v", "Cart velocity", Some("m/s"), |m: &PlantFmu| m
+        .outputs()
+        .state
+        .v),
+    real_output!(
+        22,
+        "theta",
+        "Swing angle (0 = hanging down)",
+        Some("rad"),
+        |m: &PlantFmu| m.outputs().state.theta
+    ),
+    real_output!(23, "omega", "Swing rate", Some("rad/s"), |m: &PlantFmu| m
+        .outputs()
+        .state
+        .omega),
+    real_output!(
+        24,
+        "F_applied",
+        "Force integrated over the last step (0 before the first)",
+        Some("N"),
+        |m: &PlantFmu| m.outputs().f_applied
+    ),
+    real_output!(
+        25,
+        "d1",
+        "Total matched disturbance at the end of the last step",
+        Some("N"),
+        |m: &PlantFmu| m.outputs().d1
+    ),
+    real_output!(
+        26,
+        "d2",
+        "Total mismatched disturbance at the end of the last step",
+        Some("N.m"),
+        |m: &PlantFmu| m.outputs().d2
+    ),
+];
+
+impl Model for PlantFmu {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "CranePlant",
+        model_identifier: "fmu_plant",
+        description: "Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin & Wu 2026)",
+        version: env!("CARGO_PKG_VERSION"),
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        &VARIABLES
+    }
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+        self.plant = Some(Plant::new(self.config).map_err(|e| e.to_string())?);
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
+        let plant = self.plant.as_mut().ok_or("not initialised")?;
+        plant
+            .set_external_disturbance(self.d1_ext, self.d2_ext)
+            .and_then(|()| plant.step(self.force, h))
+            .map_err(|e| e.to_string())
+    }
+}
+
+fmi2_export::export_fmi2!(PlantFmu);

@@ -1,2 +1,437 @@
-//! Host-side tooling: renders `modelDescription.xml` from a variable table and packs
-//! the `.fmu` files. Shell: arrives with the FMU issue (see `docs/architecture.md`).
+//! Host-side tooling, never linked into an FMU: renders `modelDescription.xml` from a
+//! model's variable table (quick-xml) and packs the `.fmu` (zip).
+//!
+//! - GUID: [`fmi2_export::guid`], the same function the library calls at
+//!   `fmi2Instantiate`, so XML and binary always agree.
+//! - `<CoSimulation>` lists only the capabilities that are true.
+//! - Units: SI base units; angles display in degrees.
+//! - `<ModelStructure>`: every output is a state of the FMU (Co-Simulation, no direct
+//!   feedthrough), so `<Outputs>` give `dependencies=""`; `<InitialUnknowns>` list the
+//!   outputs (initial = calculated) and depend on all knowns.
+//! - Packing is byte-reproducible: fixed entry order and timestamps, no wall clock.
+
+use fmi2_export::Model;
+use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use std::io::Write;
+use std::path::Path;
+
+/// An SI unit this project uses: name, base-unit exponents, display unit.
+struct Unit {
+    name: &'static str,
+    base: &'static [(&'static str, i32)],
+    display: Option<(&'static str, f64)>,
+}
+
+const DEG_PER_RAD: f64 = 57.295_779_513_082_32;
+
+const UNITS: &[Unit] = &[
+    Unit {
+        name: "kg",
+        base: &[("kg", 1)],
+        display: None,
+    },
+    Unit {
+        name: "m",
+        base: &[("m", 1)],
+        display: None,
+    },
+    Unit {
+        name: "s",
+        base: &[("s", 1)],
+        display: None,
+    },
+    Unit {
+        name: "m/s",
+        base: &[("m", 1), ("s", -1)],
+        display: None,
+    },
+    Unit {
+        name: "m/s2",
+        base: &[("m", 1), ("s", -2)],
+        display: None,
+    },
+    Unit {
+        name: "1/s",
+        base: &[("s", -1)],
+        display: None,
+    },
+    Unit {
+        name: "1/s2",
+        base: &[("s", -2)],
+        display: None,
+    },
+    Unit {
+        name: "N",
+        base: &[("kg", 1), ("m", 1), ("s", -2)],
+        display: None,
+    },
+    Unit {
+        name: "N.m",
+        base: &[("kg", 1), ("m", 2), ("s", -2)],
+        display: None,
+    },
+    Unit {
+        name: "rad",
+        base: &[("rad", 1)],
+        display: Some(("deg", DEG_PER_RAD)),
+    },
+    Unit {
+        name: "rad/s",
+        base: &[("rad", 1), ("s", -1)],
+        display: Some(("deg/s", DEG_PER_RAD)),
+    },
+    Unit {
+        name: "m/(rad.s)",
+        base: &[("m", 1), ("rad", -1), ("s", -1)],
+        display: None,
+    },
+];
+
+fn unit_of<M>(v: &Variable<M>) -> Option<&'static str> {
+    match v.ty {
+        Type::Real { unit, .. } => unit,
+        _ => None,
+    }
+}
+
+/// A real in the shortest form that reads back to the same `f64`.
+fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+struct Xml {
+    w: Writer<Vec<u8>>,
+}
+
+impl Xml {
+    fn tag<'a>(name: &'a str, attributes: &[(&str, &str)]) -> BytesStart<'a> {
+        let mut start = BytesStart::new(name);
+        for &a in attributes {
+            start.push_attribute(a);
+        }
+        start
+    }
+
+    fn open(&mut self, name: &str, attributes: &[(&str, &str)]) -> std::io::Result<()> {
+        self.w
+            .write_event(Event::Start(Self::tag(name, attributes)))
+    }
+
+    fn empty(&mut self, name: &str, attributes: &[(&str, &str)]) -> std::io::Result<()> {
+        self.w
+            .write_event(Event::Empty(Self::tag(name, attributes)))
+    }
+
+    fn close(&mut self, name: &str) -> std::io::Result<()> {
+        self.w.write_event(Event::End(BytesEnd::new(name)))
+    }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// `modelDescription.xml` of model `M`.
+pub fn render<M: Model>() -> Result<String, String> {
+    let variables = M::variables();
+    fmi2_export::table::validate_table(variables)?;
+    let mut units: Vec<&Unit> = Vec::new();
+    for v in variables {
+        if let Some(name) = unit_of(v) {
+            let unit = UNITS
+                .iter()
+                .find(|u| u.name == name)
+                .ok_or_else(|| format!("{}: unit {name:?} has no definition", v.name))?;
+            if !units.iter().any(|u| u.name == name) {
+                units.push(unit);
+            }
+        }
+    }
+    write_xml::<M>(&units).map_err(|e| format!("cannot write XML: {e}"))
+}
+
+fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
+    let info = M::INFO;
+    let variables = M::variables();
+    let defaults = M::default();
+    let guid = fmi2_export::guid::<M>();
+    let mut x = Xml {
+        w: Writer::new_with_indent(Vec::new(), b' ', 2),
+    };
+    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0"),
+            ("modelName", info.model_name),
+            ("guid", &guid),
+            ("description", info.description),
+            ("version", info.version),
+            ("generationTool", "crane-fmu"),
+            ("variableNamingConvention", "flat"),
+            ("numberOfEventIndicators", "0"),
+        ],
+    )?;
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canGetAndSetFMUstate", "true"),
+        ],
+    )?;
+
+    x.open("UnitDefinitions", &[])?;
+    for unit in units {
+        x.open("Unit", &[("name", unit.name)])?;
+        let exponents: Vec<(&str, String)> =
+            unit.base.iter().map(|&(b, e)| (b, e.to_string())).collect();
+        let attributes: Vec<(&str, &str)> =
+            exponents.iter().map(|(b, e)| (*b, e.as_str())).collect();
+        x.empty("BaseUnit", &attributes)?;
+        if let Some((name, factor)) = unit.display {
+            x.empty("DisplayUnit", &[("name", name), ("factor", &real(factor))])?;
+        }
+        x.close("Unit")?;
+    }
+    x.close("UnitDefinitions")?;
+
+    let enumerations: Vec<_> = variables
+        .iter()
+        .filter_map(|v| match v.ty {
+            Type::Enumeration { name, items } => Some((name, items)),
+            _ => None,
+        })
+        .collect();
+    if !enumerations.is_empty() {
+        x.open("TypeDefinitions", &[])?;
+        for (i, (name, items)) in enumerations.iter().enumerate() {
+            if enumerations[..i].iter().any(|(n, _)| n == name) {
+                continue;
+            }
+            x.open("SimpleType", &[("name", name)])?;
+            x.open("Enumeration", &[])?;
+            for (k, (item, description)) in items.iter().enumerate() {
+                let value = (k + 1).to_string();
+                x.empty(
+                    "Item",
+                    &[
+                        ("name", item),
+                        ("value", &value),
+                        ("description", description),
+                    ],
+                )?;
+            }
+            x.close("Enumeration")?;
+            x.close("SimpleType")?;
+        }
+        x.close("TypeDefinitions")?;
+    }
+
+    x.open("LogCategories", &[])?;
+    for (name, description) in fmi2_export::LOG_CATEGORIES {
+        x.empty("Category", &[("name", name), ("description", description)])?;
+    }
+    x.close("LogCategories")?;
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", "0"),
+            ("stopTime", "20"),
+            ("stepSize", "0.001"),
+        ],
+    )?;
+
+    x.open("ModelVariables", &[])?;
+    for v in variables {
+        let vr = v.vr.to_string();
+        let mut attributes = vec![
+            ("name", v.name),
+            ("valueReference", vr.as_str()),
+            ("description", v.description),
+            ("causality", causality(v.causality)),
+            ("variability", variability(v.variability)),
+        ];
+        if let Some(i) = v.initial {
+            attributes.push(("initial", initial(i)));
+        }
+        x.open("ScalarVariable", &attributes)?;
+        let start = v.has_start().then(|| match (v.get)(&defaults) {
+            Value::Real(r) => real(r),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+        });
+        let mut typed: Vec<(&str, String)> = Vec::new();
+        let element = match v.ty {
+            Type::Real { unit, min, max } => {
+                if let Some(unit) = unit {
+                    typed.push(("unit", unit.into()));
+                    if let Some(display) = units
+                        .iter()
+                        .find(|u| u.name == unit)
+                        .and_then(|u| u.display)
+                    {
+                        typed.push(("displayUnit", display.0.into()));
+                    }
+                }
+                typed.extend(min.map(|m| ("min", real(m))));
+                typed.extend(max.map(|m| ("max", real(m))));
+                "Real"
+            }
+            Type::Enumeration { name, .. } => {
+                typed.push(("declaredType", name.into()));
+                "Enumeration"
+            }
+            Type::Boolean => "Boolean",
+        };
+        typed.extend(start.map(|s| ("start", s)));
+        let typed: Vec<(&str, &str)> = typed.iter().map(|(k, s)| (*k, s.as_str())).collect();
+        x.empty(element, &typed)?;
+        x.close("ScalarVariable")?;
+    }
+    x.close("ModelVariables")?;
+
+    let outputs: Vec<String> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    x.open("ModelStructure", &[])?;
+    x.open("Outputs", &[])?;
+    for index in &outputs {
+        x.empty("Unknown", &[("index", index), ("dependencies", "")])?;
+    }
+    x.close("Outputs")?;
+    x.open("InitialUnknowns", &[])?;
+    for index in &outputs {
+        x.empty("Unknown", &[("index", index)])?;
+    }
+    x.close("InitialUnknowns")?;
+    x.close("ModelStructure")?;
+    x.close("fmiModelDescription")?;
+    let mut bytes = x.w.into_inner();
+    bytes.push(b'\n');
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// `documentation/index.html`: the variable table, for people.
+pub fn documentation<M: Model>() -> String {
+    let info = M::INFO;
+    let defaults = M::default();
+    let escape = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
+    let mut rows = String::new();
+    for v in M::variables() {
+        let start = if v.has_start() {
+            match (v.get)(&defaults) {
+                Value::Real(r) => real(r),
+                Value::Integer(i) => i.to_string(),
+                Value::Boolean(b) => b.to_string(),
+            }
+        } else {
+            String::new()
+        };
+        let unit = unit_of(v).unwrap_or("");
+        rows.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.vr,
+            causality(v.causality),
+            variability(v.variability),
+            escape(unit),
+            escape(&start),
+            escape(&v.range()),
+            escape(v.description)
+        ));
+    }
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
+         <h1>{name}</h1>\n<p>{description}</p>\n<p>FMI 2.0 Co-Simulation, model identifier \
+         <code>{id}</code>, GUID <code>{guid}</code>.</p>\n<table border=\"1\">\n\
+         <tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th>\
+         <th>unit</th><th>start</th><th>allowed</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        name = escape(info.model_name),
+        description = escape(info.description),
+        id = info.model_identifier,
+        guid = fmi2_export::guid::<M>(),
+    )
+}
+
+/// The command line of the `package` examples: `package <library.so> <out.fmu>`
+/// packs, `package --xml <out.xml>` writes the XML alone.
+pub fn cli<M: Model>() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.as_slice() {
+        [flag, xml] if flag == "--xml" => render::<M>().and_then(|text| {
+            std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
+        }),
+        [library, out] => pack::<M>(Path::new(library), Path::new(out)),
+        _ => Err("usage: package <library.so> <out.fmu> | package --xml <out.xml>".into()),
+    };
+    if let Err(e) = result {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
+}
+
+/// Packs `library` (the built shared library of `M`) into the `.fmu` at `out`.
+/// Entries are stored in a fixed order with the zip epoch (1980-01-01) as timestamp,
+/// so packing the same library twice gives the same bytes.
+pub fn pack<M: Model>(library: &Path, out: &Path) -> Result<(), String> {
+    let xml = render::<M>()?;
+    let so =
+        std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let html = documentation::<M>();
+    let id = M::INFO.model_identifier;
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{id}.so"), &so),
+        ("documentation/index.html".into(), html.as_bytes()),
+    ];
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(bytes).map_err(|e| e.to_string())?;
+    }
+    let bytes = zip.finish().map_err(|e| e.to_string())?.into_inner();
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, bytes).map_err(|e| format!("cannot write {}: {e}", out.display()))
+}

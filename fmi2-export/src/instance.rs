@@ -1,0 +1,254 @@
+//! One FMU instance: the Co-Simulation state machine of FMI 2.0 (section 4.2.4, the
+//! table of allowed calls per state) around a [`Model`], with the value dispatch
+//! from its variable table. Pure Rust; the C entry points in `ffi.rs` call it.
+//!
+//! States: `instantiated → (enter) initializationMode → (exit) stepComplete →
+//! (terminate) terminated`, and `error` after any call that returned `fmi2Error`;
+//! `fmi2Reset` goes back to `instantiated` with the start values from any state but
+//! the start. This FMU never returns `fmi2Discard` or `fmi2Pending` from `fmi2DoStep`,
+//! so `stepFailed`, `stepCanceled` and `stepInProgress` are never entered.
+
+use crate::Model;
+use crate::table::{Causality, Initial, Value, Variability, Variable};
+
+/// The state of the Co-Simulation state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// After `fmi2Instantiate` or `fmi2Reset`.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    InitializationMode,
+    /// Ready for `fmi2DoStep`.
+    StepComplete,
+    /// After `fmi2Terminate`.
+    Terminated,
+    /// After a call returned `fmi2Error`.
+    Error,
+}
+
+/// The FMI calls whose allowed states differ (the standard's table, Co-Simulation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    /// `fmi2SetDebugLogging`.
+    SetDebugLogging,
+    /// `fmi2FreeInstance`.
+    FreeInstance,
+    /// `fmi2SetupExperiment`.
+    SetupExperiment,
+    /// `fmi2EnterInitializationMode`.
+    EnterInitializationMode,
+    /// `fmi2ExitInitializationMode`.
+    ExitInitializationMode,
+    /// `fmi2Terminate`.
+    Terminate,
+    /// `fmi2Reset`.
+    Reset,
+    /// `fmi2Get{Real,Integer,Boolean,String}`.
+    Get,
+    /// `fmi2Set{Real,Integer,Boolean,String}` (the per-variable rules are checked on top).
+    Set,
+    /// `fmi2GetFMUstate`.
+    GetFmuState,
+    /// `fmi2SetFMUstate`, `fmi2FreeFMUstate`, and the serialisation calls.
+    FmuState,
+    /// `fmi2GetDirectionalDerivative`.
+    GetDirectionalDerivative,
+    /// `fmi2SetRealInputDerivatives`.
+    SetRealInputDerivatives,
+    /// `fmi2GetRealOutputDerivatives`.
+    GetRealOutputDerivatives,
+    /// `fmi2DoStep`.
+    DoStep,
+    /// `fmi2CancelStep`.
+    CancelStep,
+    /// `fmi2Get*Status`.
+    GetStatus,
+    /// A Model Exchange call: never allowed in a Co-Simulation FMU.
+    ModelExchange,
+}
+
+impl Call {
+    /// Whether the standard allows this call in `state`.
+    pub fn allowed_in(self, state: State) -> bool {
+        use State::*;
+        match self {
+            Call::SetDebugLogging | Call::FreeInstance | Call::Reset | Call::FmuState => true,
+            Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
+            Call::ExitInitializationMode => state == InitializationMode,
+            Call::Terminate | Call::DoStep => state == StepComplete,
+            Call::Get | Call::GetFmuState | Call::GetDirectionalDerivative => state != Instantiated,
+            Call::Set | Call::SetRealInputDerivatives => {
+                matches!(state, Instantiated | InitializationMode | StepComplete)
+            }
+            Call::GetRealOutputDerivatives => matches!(state, StepComplete | Terminated | Error),
+            Call::GetStatus => matches!(state, StepComplete | Terminated),
+            Call::CancelStep | Call::ModelExchange => false,
+        }
+    }
+}
+
+/// An instance's simulation state: what `fmi2GetFMUstate` captures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot<M> {
+    /// The model with its parameters, inputs and simulation objects.
+    pub model: M,
+    /// The state machine's state.
+    pub state: State,
+    /// The next expected communication point [s].
+    pub time: f64,
+    /// Stop time from `fmi2SetupExperiment`, if defined [s].
+    pub stop_time: Option<f64>,
+}
+
+/// An FMU instance without its C callbacks.
+#[derive(Debug)]
+pub struct Instance<M> {
+    /// Everything `fmi2GetFMUstate` captures.
+    pub sim: Snapshot<M>,
+}
+
+/// Relative tolerance on `currentCommunicationPoint` and on the stop time.
+const TIME_TOLERANCE: f64 = 1e-9;
+
+impl<M: Model> Instance<M> {
+    /// A fresh instance with the start values.
+    pub fn new() -> Self {
+        Self {
+            sim: Snapshot {
+                model: M::default(),
+                state: State::Instantiated,
+                time: 0.0,
+                stop_time: None,
+            },
+        }
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), String> {
+        if !start.is_finite() {
+            return Err(format!("startTime = {start} is not finite"));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(format!(
+                "stopTime = {stop} must be finite and >= startTime = {start}"
+            ));
+        }
+        self.sim.time = start;
+        self.sim.stop_time = stop;
+        Ok(())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) {
+        self.sim.state = State::InitializationMode;
+    }
+
+    /// `fmi2ExitInitializationMode`: the model checks its parameters and builds its
+    /// simulation objects.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
+        self.sim.model.initialize(self.sim.time)?;
+        self.sim.state = State::StepComplete;
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) {
+        self.sim.state = State::Terminated;
+    }
+
+    /// `fmi2Reset`: back to `instantiated` with the start values.
+    pub fn reset(&mut self) {
+        *self = Self::new();
+    }
+
+    fn variable(&self, vr: u32, kind: Value) -> Result<&'static Variable<M>, String> {
+        M::variables()
+            .iter()
+            .find(|v| v.vr == vr && same_type(v, kind))
+            .ok_or_else(|| format!("unknown value reference {vr} for this type"))
+    }
+
+    /// `fmi2Get*` of one value of the kind of `kind`.
+    pub fn get(&self, vr: u32, kind: Value) -> Result<Value, String> {
+        let v = self.variable(vr, kind)?;
+        Ok((v.get)(&self.sim.model))
+    }
+
+    /// `fmi2Set*` of one value, with the standard's per-variable rules and the range check.
+    pub fn set(&mut self, vr: u32, value: Value) -> Result<(), String> {
+        let v = self.variable(vr, value)?;
+        let non_constant = v.variability != Variability::Constant;
+        let allowed = match self.sim.state {
+            State::Instantiated => {
+                non_constant && matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+            }
+            State::InitializationMode => {
+                (non_constant && v.initial == Some(Initial::Exact))
+                    || v.causality == Causality::Input
+            }
+            State::StepComplete => {
+                v.causality == Causality::Input
+                    || (v.causality == Causality::Parameter
+                        && v.variability == Variability::Tunable)
+            }
+            State::Terminated | State::Error => false,
+        };
+        let set = match v.set {
+            Some(set) if allowed => set,
+            _ => {
+                return Err(format!(
+                    "{} ({:?}, {:?}) cannot be set in state {:?}",
+                    v.name, v.causality, v.variability, self.sim.state
+                ));
+            }
+        };
+        v.check(value)?;
+        set(&mut self.sim.model, value);
+        Ok(())
+    }
+
+    /// `fmi2DoStep`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        let expected = self.sim.time;
+        let tolerance = TIME_TOLERANCE * expected.abs().max(1.0);
+        if !(t.is_finite() && (t - expected).abs() <= tolerance) {
+            return Err(format!(
+                "currentCommunicationPoint = {t} s, expected {expected} s (steps must follow each other)"
+            ));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "communicationStepSize = {h} s must be finite and > 0"
+            ));
+        }
+        if let Some(stop) = self.sim.stop_time
+            && t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return Err(format!(
+                "a step to {} s passes the stop time {stop} s",
+                t + h
+            ));
+        }
+        self.sim.model.do_step(t, h)?;
+        self.sim.time = t + h;
+        Ok(())
+    }
+}
+
+impl<M: Model> Default for Instance<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {
+    use crate::table::Type;
+    matches!(
+        (v.ty, kind),
+        (Type::Real { .. }, Value::Real(_))
+            | (Type::Enumeration { .. }, Value::Integer(_))
+            | (Type::Boolean, Value::Boolean(_))
+    )
+}

@@ -1,0 +1,341 @@
+//! The variable table: one source of truth per FMU.
+//!
+//! Each row names a variable with its explicit, stable value reference, causality,
+//! variability, initial, type (unit, min, max) and accessors into the model. The same
+//! table drives `fmi2Get*`/`fmi2Set*`, the start values (read from the model's
+//! default), the range checks, the rendered `modelDescription.xml` and the GUID, so
+//! the binary and its XML cannot drift apart.
+
+use std::fmt::Write;
+
+/// Identity of a model: what `<fmiModelDescription>` and `<CoSimulation>` say.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// `modelName`.
+    pub model_name: &'static str,
+    /// `modelIdentifier`: the shared library's name and the C symbol prefix.
+    pub model_identifier: &'static str,
+    /// `description`.
+    pub description: &'static str,
+    /// `version`.
+    pub version: &'static str,
+}
+
+/// `causality` of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    /// `parameter`.
+    Parameter,
+    /// `calculatedParameter`.
+    CalculatedParameter,
+    /// `input`.
+    Input,
+    /// `output`.
+    Output,
+    /// `local`.
+    Local,
+}
+
+/// `variability` of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    /// `constant`.
+    Constant,
+    /// `fixed`: set before initialisation only.
+    Fixed,
+    /// `tunable`: may change between steps.
+    Tunable,
+    /// `discrete`.
+    Discrete,
+    /// `continuous`.
+    Continuous,
+}
+
+/// `initial` of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    /// `exact`.
+    Exact,
+    /// `approx`.
+    Approx,
+    /// `calculated`.
+    Calculated,
+}
+
+/// The type of a variable, with the attributes the XML declares.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Type {
+    /// `<Real>` with an SI unit (declared in `<UnitDefinitions>`) and a range.
+    Real {
+        /// Unit name, e.g. `"m"`, `"rad"`.
+        unit: Option<&'static str>,
+        /// Smallest allowed value.
+        min: Option<f64>,
+        /// Largest allowed value.
+        max: Option<f64>,
+    },
+    /// `<Enumeration>` with a `declaredType` in `<TypeDefinitions>`; its items are
+    /// numbered from 1, as FMI 2.0 custom has it.
+    Enumeration {
+        /// Type name.
+        name: &'static str,
+        /// `(item name, description)`, the first item has value 1.
+        items: &'static [(&'static str, &'static str)],
+    },
+    /// `<Boolean>`.
+    Boolean,
+}
+
+/// A value as the FMI calls carry it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    /// `fmi2Real`.
+    Real(f64),
+    /// `fmi2Integer` (also enumerations).
+    Integer(i32),
+    /// `fmi2Boolean`.
+    Boolean(bool),
+}
+
+/// One row of the table.
+#[derive(Debug)]
+pub struct Variable<M> {
+    /// Value reference, stable across versions.
+    pub vr: u32,
+    /// Name, as users' scripts and connections use it.
+    pub name: &'static str,
+    /// Description, with the unit and the paper's symbol.
+    pub description: &'static str,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// Initial (`None`: the attribute is omitted).
+    pub initial: Option<Initial>,
+    /// Type and range.
+    pub ty: Type,
+    /// Reads the value.
+    pub get: fn(&M) -> Value,
+    /// Writes the value (`None`: cannot be set). Called only after the range check.
+    pub set: Option<fn(&mut M, Value)>,
+}
+
+impl<M> Variable<M> {
+    /// Whether the XML carries a `start` attribute: inputs, and variables whose
+    /// initial value is `exact` or `approx`.
+    pub fn has_start(&self) -> bool {
+        self.causality == Causality::Input
+            || matches!(self.initial, Some(Initial::Exact | Initial::Approx))
+    }
+
+    /// Checks `value` against the variable's type and declared range; the message names
+    /// the variable, the value and the allowed range.
+    pub fn check(&self, value: Value) -> Result<(), String> {
+        match (self.ty, value) {
+            (Type::Real { min, max, .. }, Value::Real(v)) => {
+                let inside =
+                    v.is_finite() && min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m);
+                if inside || (self.causality == Causality::Input && !v.is_finite()) {
+                    // An input is only sampled in doStep, which refuses a non-finite one.
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "{} = {v} is out of range: allowed {}",
+                        self.name,
+                        self.range()
+                    ))
+                }
+            }
+            (Type::Enumeration { items, .. }, Value::Integer(v)) => {
+                if (1..=items.len() as i32).contains(&v) {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "{} = {v} is out of range: allowed {}",
+                        self.name,
+                        self.range()
+                    ))
+                }
+            }
+            (Type::Boolean, Value::Boolean(_)) => Ok(()),
+            _ => Err(format!("{} is not of the type of this call", self.name)),
+        }
+    }
+
+    /// The allowed range, in words.
+    pub fn range(&self) -> String {
+        let mut s = String::new();
+        match self.ty {
+            Type::Real { min, max, unit } => {
+                let unit = unit.map_or(String::new(), |u| format!(" {u}"));
+                let _ = match (min, max) {
+                    (Some(lo), Some(hi)) => write!(s, "[{lo}, {hi}]{unit}"),
+                    (Some(lo), None) => write!(s, ">= {lo}{unit}"),
+                    (None, Some(hi)) => write!(s, "<= {hi}{unit}"),
+                    (None, None) => write!(s, "any finite value"),
+                };
+            }
+            Type::Enumeration { items, .. } => {
+                let names: Vec<String> = items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (n, _))| format!("{} = {n}", i + 1))
+                    .collect();
+                s = names.join(", ");
+            }
+            Type::Boolean => s.push_str("true or false"),
+        }
+        s
+    }
+}
+
+/// Every check a table must pass: unique names and value references, valid
+/// causality/variability/initial combinations (FMI 2.0 tables 2 and 3), setters
+/// exactly where a value may be set.
+pub fn validate_table<M>(variables: &[Variable<M>]) -> Result<(), String> {
+    for (i, v) in variables.iter().enumerate() {
+        for w in &variables[..i] {
+            if w.vr == v.vr && std::mem::discriminant(&w.ty) == std::mem::discriminant(&v.ty) {
+                return Err(format!(
+                    "{} and {} share value reference {}",
+                    w.name, v.name, v.vr
+                ));
+            }
+            if w.name == v.name {
+                return Err(format!("{} is declared twice", v.name));
+            }
+        }
+        use Causality as C;
+        use Variability as V;
+        let combination_ok = match (v.causality, v.variability) {
+            (C::Parameter, V::Fixed | V::Tunable) => v.initial == Some(Initial::Exact),
+            (C::CalculatedParameter, V::Fixed | V::Tunable) => {
+                matches!(v.initial, Some(Initial::Calculated | Initial::Approx))
+            }
+            (C::Input, V::Discrete | V::Continuous) => v.initial.is_none(),
+            (C::Output, V::Discrete | V::Continuous) => v.initial.is_some(),
+            (C::Local, _) => true,
+            _ => false,
+        };
+        if !combination_ok {
+            return Err(format!(
+                "{}: invalid causality/variability/initial combination",
+                v.name
+            ));
+        }
+        let settable = matches!(v.causality, C::Parameter | C::Input);
+        if settable != v.set.is_some() {
+            return Err(format!(
+                "{}: a setter exactly for parameters and inputs",
+                v.name
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The GUID: a deterministic hash (two FNV-1a 64-bit passes) of the model info and
+/// every row of the table, start values included, formatted as a UUID. Any change to
+/// the interface changes it; rebuilding the same interface does not.
+pub fn guid<M: Default>(info: &ModelInfo, variables: &[Variable<M>]) -> String {
+    let defaults = M::default();
+    let mut text = format!("{info:?}");
+    for v in variables {
+        let _ = write!(
+            text,
+            "|{}:{}:{:?}:{:?}:{:?}:{:?}:{}",
+            v.vr,
+            v.name,
+            v.causality,
+            v.variability,
+            v.initial,
+            v.ty,
+            if v.has_start() {
+                format!("{:?}", (v.get)(&defaults))
+            } else {
+                String::new()
+            },
+        );
+    }
+    let fnv = |basis: u64| {
+        text.bytes().fold(basis, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        })
+    };
+    let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(0x8422_2325_cbf2_9ce4));
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// A `Real` parameter with `variability="fixed"` and `initial="exact"`, read from and
+/// written to the field path `$field` of the model.
+#[macro_export]
+macro_rules! real_parameter {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $min:expr, $max:expr, $($field:ident).+) => {
+        $crate::table::Variable {
+            vr: $vr,
+            name: $name,
+            description: $description,
+            causality: $crate::table::Causality::Parameter,
+            variability: $crate::table::Variability::Fixed,
+            initial: Some($crate::table::Initial::Exact),
+            ty: $crate::table::Type::Real { unit: $unit, min: $min, max: $max },
+            get: |m| $crate::table::Value::Real(m.$($field).+),
+            set: Some(|m, v| {
+                if let $crate::table::Value::Real(x) = v {
+                    m.$($field).+ = x;
+                }
+            }),
+        }
+    };
+}
+
+/// A continuous `Real` input, stored in the field path `$field` of the model.
+#[macro_export]
+macro_rules! real_input {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $($field:ident).+) => {
+        $crate::table::Variable {
+            vr: $vr,
+            name: $name,
+            description: $description,
+            causality: $crate::table::Causality::Input,
+            variability: $crate::table::Variability::Continuous,
+            initial: None,
+            ty: $crate::table::Type::Real { unit: $unit, min: None, max: None },
+            get: |m| $crate::table::Value::Real(m.$($field).+),
+            set: Some(|m, v| {
+                if let $crate::table::Value::Real(x) = v {
+                    m.$($field).+ = x;
+                }
+            }),
+        }
+    };
+}
+
+/// A continuous `Real` output with `initial="calculated"`, read by `$get`.
+#[macro_export]
+macro_rules! real_output {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $get:expr) => {
+        $crate::table::Variable {
+            vr: $vr,
+            name: $name,
+            description: $description,
+            causality: $crate::table::Causality::Output,
+            variability: $crate::table::Variability::Continuous,
+            initial: Some($crate::table::Initial::Calculated),
+            ty: $crate::table::Type::Real {
+                unit: $unit,
+                min: None,
+                max: None,
+            },
+            get: |m| $crate::table::Value::Real($get(m)),
+            set: None,
+        }
+    };
+}
