@@ -1,3 +1,439 @@
-//! FMI 2.0 Co-Simulation FMU of the crane controller (TDE-SMC, Wu, Lei). Shell: the
-//! variable table and the `export_fmi2!` glue arrive with the FMU issue (see
-//! `docs/architecture.md`).
+//! FMI 2.0 Co-Simulation FMU of the crane controller: the variable table and the glue
+//! to [`crane::control`], where the laws live.
+//!
+//! A sampled controller: `doStep(t, h)` reads the inputs (the plant's outputs at `t`),
+//! computes the force with the chosen `law` and holds it as output `F` until the next
+//! step; `F` does not depend on the inputs within a step (no direct feedthrough). The
+//! TDE uses by default the plant's `F_applied`, which keeps the estimate right under
+//! Gauss–Seidel and Jacobi coupling alike (`force_source`). The baselines use their own
+//! nominal model `M_nom, m_nom, L_nom, g_nom`. Start values are the paper's.
+
+use crane::control::{
+    ControlOutput, Controller, ForceSource, Law, Lei, LeiParams, LeiReading, Measurement, TdeSmc,
+    TdeSmcParams, Wu, WuParams, WuReading,
+};
+use crane::plant::CraneParams;
+use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
+use fmi2_export::{Model, real_input, real_output, real_parameter};
+
+/// Which law computes the force.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LawChoice {
+    /// The proposed TDE-SMC.
+    #[default]
+    TdeSmc,
+    /// Wu et al.
+    Wu,
+    /// Lei et al.
+    Lei,
+}
+
+/// The controller FMU's data: parameters, inputs and, after initialisation, the law.
+#[derive(Clone, Debug)]
+pub struct ControllerFmu {
+    law: LawChoice,
+    tde: TdeSmcParams,
+    wu: WuParams,
+    lei: LeiParams,
+    nominal: CraneParams,
+    y: Measurement,
+    controller: Option<Law>,
+    out: ControlOutput,
+}
+
+impl Default for ControllerFmu {
+    fn default() -> Self {
+        Self {
+            law: LawChoice::default(),
+            tde: TdeSmcParams::PAPER,
+            wu: WuParams::PAPER,
+            lei: LeiParams::PAPER,
+            nominal: CraneParams::NOMINAL,
+            y: Measurement::default(),
+            controller: None,
+            out: ControlOutput::default(),
+        }
+    }
+}
+
+/// An enumeration parameter over `items`, mapped to and from a Rust enum by index.
+macro_rules! enum_parameter {
+    ($vr:expr, $name:expr, $description:expr, $type_name:expr, $items:expr, [$($variant:expr),+], $($field:ident).+) => {
+        Variable {
+            vr: $vr,
+            name: $name,
+            description: $description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            ty: Type::Enumeration { name: $type_name, items: $items },
+            get: |m| {
+                let variants = [$($variant),+];
+                Value::Integer(variants.iter().position(|v| *v == m.$($field).+).map_or(1, |i| i as i32 + 1))
+            },
+            set: Some(|m, v| {
+                let variants = [$($variant),+];
+                if let Value::Integer(i) = v {
+                    if let Some(variant) = usize::try_from(i - 1).ok().and_then(|i| variants.get(i)) {
+                        m.$($field).+ = *variant;
+                    }
+                }
+            }),
+        }
+    };
+}
+
+const LAWS: &[(&str, &str)] = &[
+    (
+        "tde_smc",
+        "Proposed: time-delay estimation + sliding mode, eq. (18)",
+    ),
+    ("wu", "Wu et al., nominal model"),
+    (
+        "lei",
+        "Lei et al., nominal model (not reproduced: docs/baselines.md)",
+    ),
+];
+const FORCE_SOURCES: &[(&str, &str)] = &[
+    (
+        "applied",
+        "F_applied from the plant: right under Gauss-Seidel and Jacobi coupling",
+    ),
+    (
+        "own_output",
+        "The controller's previous output: right only without coupling delay",
+    ),
+];
+const WU_READINGS: &[(&str, &str)] = &[
+    (
+        "literal",
+        "Every lost sign a minus, brackets as printed (reproduces the paper)",
+    ),
+    ("product", "Reading R of the spec: -k_d k_p xi_dot - k_p xi"),
+    ("split", "Reading B of the spec"),
+];
+const LEI_READINGS: &[(&str, &str)] = &[
+    (
+        "gains_on_cart",
+        "k_p, k_d on the cart terms only (closest to the paper)",
+    ),
+    (
+        "gains_on_chi",
+        "k_p, k_d on chi and its rate (reading R of the spec)",
+    ),
+];
+
+const BIG: Option<f64> = Some(1e6);
+const TINY: Option<f64> = Some(1e-6);
+const ZERO: Option<f64> = Some(0.0);
+
+static VARIABLES: [Variable<ControllerFmu>; 37] = [
+    enum_parameter!(
+        0,
+        "law",
+        "Control law",
+        "Law",
+        LAWS,
+        [LawChoice::TdeSmc, LawChoice::Wu, LawChoice::Lei],
+        law
+    ),
+    real_parameter!(
+        1,
+        "Lambda",
+        "TDE gain Lambda, stable for 0 < Lambda < 2 M_act",
+        Some("kg"),
+        Some(1e-3),
+        BIG,
+        tde.lambda
+    ),
+    real_parameter!(
+        2,
+        "k_x",
+        "Sliding-surface gain k_x",
+        Some("1/s"),
+        TINY,
+        BIG,
+        tde.k_x
+    ),
+    real_parameter!(
+        3,
+        "eta",
+        "Switching gain eta",
+        Some("m/s2"),
+        ZERO,
+        BIG,
+        tde.eta
+    ),
+    real_parameter!(4, "k", "Reaching-law gain k", Some("1/s"), TINY, BIG, tde.k),
+    real_parameter!(
+        5,
+        "P_d",
+        "Target position P_d (all laws)",
+        Some("m"),
+        Some(-1e6),
+        BIG,
+        tde.trajectory.p_d
+    ),
+    real_parameter!(
+        6,
+        "k_v",
+        "Trajectory velocity coefficient k_v",
+        Some("m/s"),
+        TINY,
+        Some(1e3),
+        tde.trajectory.k_v
+    ),
+    real_parameter!(
+        7,
+        "k_a",
+        "Trajectory acceleration coefficient k_a",
+        Some("m/s2"),
+        TINY,
+        Some(1e3),
+        tde.trajectory.k_a
+    ),
+    real_parameter!(
+        8,
+        "epsilon",
+        "Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)",
+        None,
+        Some(-1e3),
+        Some(1e3),
+        tde.trajectory.epsilon
+    ),
+    real_parameter!(
+        9,
+        "k_theta",
+        "Anti-sway gain k_theta",
+        Some("m/(rad.s)"),
+        ZERO,
+        Some(1e3),
+        tde.trajectory.k_theta
+    ),
+    enum_parameter!(
+        10,
+        "force_source",
+        "Force paired with the measured acceleration in the TDE",
+        "ForceSource",
+        FORCE_SOURCES,
+        [ForceSource::Applied, ForceSource::OwnOutput],
+        tde.force_source
+    ),
+    real_parameter!(11, "wu_k_d", "Wu et al.: k_d", Some("s"), TINY, BIG, wu.k_d),
+    real_parameter!(12, "wu_k_E", "Wu et al.: k_E", Some("m"), TINY, BIG, wu.k_e),
+    real_parameter!(
+        13,
+        "wu_k_p",
+        "Wu et al.: k_p",
+        Some("1/s2"),
+        TINY,
+        BIG,
+        wu.k_p
+    ),
+    real_parameter!(
+        14,
+        "wu_lambda",
+        "Wu et al.: lambda",
+        Some("m/s"),
+        TINY,
+        BIG,
+        wu.lambda
+    ),
+    enum_parameter!(
+        15,
+        "wu_reading",
+        "Wu et al.: reading of the garbled printed law",
+        "WuReading",
+        WU_READINGS,
+        [WuReading::Literal, WuReading::Product, WuReading::Split],
+        wu.reading
+    ),
+    real_parameter!(
+        16,
+        "lei_k1",
+        "Lei et al.: super-twisting gain k1",
+        None,
+        ZERO,
+        BIG,
+        lei.k1
+    ),
+    real_parameter!(
+        17,
+        "lei_k2",
+        "Lei et al.: super-twisting integral gain k2",
+        None,
+        ZERO,
+        BIG,
+        lei.k2
+    ),
+    real_parameter!(
+        18,
+        "lei_k_p",
+        "Lei et al.: k_p",
+        Some("1/s2"),
+        TINY,
+        BIG,
+        lei.k_p
+    ),
+    real_parameter!(
+        19,
+        "lei_k_d",
+        "Lei et al.: k_d",
+        Some("1/s"),
+        TINY,
+        BIG,
+        lei.k_d
+    ),
+    real_parameter!(
+        20,
+        "lei_alpha1",
+        "Lei et al.: alpha1",
+        None,
+        TINY,
+        Some(1e3),
+        lei.alpha1
+    ),
+    real_parameter!(
+        21,
+        "lei_alpha2",
+        "Lei et al.: alpha2 (negative: the +alpha2 reading)",
+        None,
+        Some(-1e3),
+        Some(1e3),
+        lei.alpha2
+    ),
+    enum_parameter!(
+        22,
+        "lei_reading",
+        "Lei et al.: reading of the garbled printed law",
+        "LeiReading",
+        LEI_READINGS,
+        [LeiReading::GainsOnCart, LeiReading::GainsOnChi],
+        lei.reading
+    ),
+    real_parameter!(
+        23,
+        "M_nom",
+        "Baselines' nominal cart mass",
+        Some("kg"),
+        Some(1e-3),
+        BIG,
+        nominal.cart_mass
+    ),
+    real_parameter!(
+        24,
+        "m_nom",
+        "Baselines' nominal payload mass",
+        Some("kg"),
+        Some(1e-3),
+        BIG,
+        nominal.payload_mass
+    ),
+    real_parameter!(
+        25,
+        "L_nom",
+        "Baselines' nominal cable length",
+        Some("m"),
+        Some(1e-2),
+        Some(1e3),
+        nominal.cable_length
+    ),
+    real_parameter!(
+        26,
+        "g_nom",
+        "Baselines' nominal gravity",
+        Some("m/s2"),
+        Some(1e-2),
+        Some(1e3),
+        nominal.gravity
+    ),
+    real_input!(30, "x", "Cart position", Some("m"), y.x),
+    real_input!(31, "v", "Cart velocity", Some("m/s"), y.v),
+    real_input!(32, "theta", "Swing angle", Some("rad"), y.theta),
+    real_input!(33, "omega", "Swing rate", Some("rad/s"), y.omega),
+    real_input!(
+        34,
+        "F_applied",
+        "Force the plant applied over its last step",
+        Some("N"),
+        y.f_applied
+    ),
+    real_output!(
+        40,
+        "F",
+        "Force on the cart, held until the next step",
+        Some("N"),
+        |m: &ControllerFmu| m.out.force
+    ),
+    real_output!(
+        41,
+        "x_ref",
+        "Reference position x_r (P_d for the baselines)",
+        Some("m"),
+        |m: &ControllerFmu| m.out.x_ref
+    ),
+    real_output!(
+        42,
+        "e",
+        "Tracking error e = x - x_r",
+        Some("m"),
+        |m: &ControllerFmu| m.out.e
+    ),
+    real_output!(
+        43,
+        "s",
+        "Sliding variable s (Wu: xi; Lei: its surface)",
+        None,
+        |m: &ControllerFmu| m.out.s
+    ),
+    real_output!(
+        44,
+        "N_hat",
+        "Lumped-disturbance estimate (TDE; Lei: its integral term)",
+        Some("N"),
+        |m: &ControllerFmu| m.out.n_hat
+    ),
+];
+
+impl Model for ControllerFmu {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "CraneController",
+        model_identifier: "fmu_controller",
+        description: "Anti-sway crane controller: TDE-SMC with trajectory planner (Lin & Wu 2026), Wu and Lei baselines",
+        version: env!("CARGO_PKG_VERSION"),
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        &VARIABLES
+    }
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+        let p_d = self.tde.trajectory.p_d;
+        let law = match self.law {
+            LawChoice::TdeSmc => TdeSmc::new(self.tde).map(Law::TdeSmc),
+            LawChoice::Wu => Wu::new(WuParams {
+                model: self.nominal,
+                p_d,
+                ..self.wu
+            })
+            .map(Law::Wu),
+            LawChoice::Lei => Lei::new(LeiParams {
+                model: self.nominal,
+                p_d,
+                ..self.lei
+            })
+            .map(Law::Lei),
+        };
+        self.controller = Some(law.map_err(|e| e.to_string())?);
+        self.out = ControlOutput::default();
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, _h: f64) -> Result<(), String> {
+        let controller = self.controller.as_mut().ok_or("not initialised")?;
+        self.out = controller.sample(t, &self.y).map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
+fmi2_export::export_fmi2!(ControllerFmu);

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds both FMUs in release and packs them: target/fmu/fmu_plant.fmu and
+# target/fmu/fmu_controller.fmu (modelDescription.xml, binaries/linux64/<id>.so,
+# documentation/index.html). Packing twice gives byte-identical files.
+# Usage: scripts/package.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+cargo build --release -p fmu-plant -p fmu-controller
+mkdir -p target/fmu
+for id in fmu_plant fmu_controller; do
+  so="target/release/lib${id}.so"
+  # The .so must need nothing beyond the C runtime.
+  extra=$(ldd "$so" | awk '{print $1}' | grep -vE '^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|/lib64/ld-linux-x86-64\.so\.2)$' || true)
+  if [ -n "$extra" ]; then
+    echo "error: $so depends on: $extra" >&2
+    exit 1
+  fi
+  cargo run --quiet --release -p "${id//_/-}" --example package -- "$so" "target/fmu/${id}.fmu"
+  echo "packed target/fmu/${id}.fmu"
+done
