@@ -1,17 +1,29 @@
 #!/usr/bin/env bash
 # Every check the project has: formatting, clippy (warnings are errors), a build of the
-# benchmarks, and the tests. Installs what a fresh machine lacks (the rustfmt and clippy
-# components). Ends with one line: "tests: N passed, M failed".
+# benchmarks, packing both FMUs, the Rust tests (cargo test, including the black-box
+# tests that load the .fmu files through the fmi importer) and the Python tests (pytest
+# with fmpy). Installs what a fresh machine lacks: the rustfmt/clippy components,
+# libclang-dev (bindgen, for the fmi crate) and a venv with the pinned requirements.
+# Ends with one line: "tests: N passed, M failed".
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 step() { printf '\n==> %s\n' "$*"; }
 
-step "toolchain components"
+step "toolchain and system packages"
 if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
   rustup component add rustfmt clippy
 fi
+missing=()
+for pkg in libclang-dev; do
+  dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+PY=$(scripts/python-env.sh)
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -22,9 +34,19 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "benches build"
 cargo bench --workspace --no-run
 
-step "cargo test"
+step "package the FMUs"
+scripts/package.sh
+
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
+
+step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
-# `set -o pipefail` has already stopped the script if cargo test failed.
-awk '/^test result:/ { p += $4; f += $6 } END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"
+
+step "pytest"
+"$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"
+
+# `set -o pipefail` has already stopped the script if a suite failed.
+awk '/^test result:/ { p += $4; f += $6 }
+     /^[0-9]+ passed/ { p += $1 }
+     END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"

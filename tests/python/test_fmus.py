@@ -1,0 +1,79 @@
+"""Each FMU alone in fmpy: the validator finds no problem, and simulate_fmu runs it."""
+
+import numpy as np
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+H = 1e-3
+
+
+def test_validator_finds_no_problem(plant_fmu, controller_fmu):
+    for fmu in (plant_fmu, controller_fmu):
+        assert validate_fmu(fmu) == [], fmu
+
+
+def test_model_structure_has_no_direct_feedthrough(plant_fmu, controller_fmu):
+    for fmu in (plant_fmu, controller_fmu):
+        md = read_model_description(fmu)
+        outputs = [v for v in md.modelVariables if v.causality == "output"]
+        assert [u.variable for u in md.outputs] == outputs
+        assert all(u.dependencies == [] for u in md.outputs)
+
+
+def force_step(plant_fmu, force, stop_time=5.0):
+    signal = np.array(
+        [(0.0, force, 0.0, 0.0), (stop_time, force, 0.0, 0.0)],
+        dtype=[("time", float), ("F", float), ("d1_ext", float), ("d2_ext", float)],
+    )
+    return simulate_fmu(
+        plant_fmu,
+        stop_time=stop_time,
+        step_size=H,
+        output_interval=H,
+        input=signal,
+        output=["x", "v", "theta", "omega", "F_applied"],
+    )
+
+
+def test_plant_force_step_obeys_the_momentum_balance(plant_fmu):
+    # Without disturbance the horizontal momentum (M + m) v + m L ω cos θ grows as F t.
+    force, big_m, m, length = 10.0, 24.0, 8.0, 1.2
+    r = force_step(plant_fmu, force)
+    momentum = (big_m + m) * r["v"] + m * length * r["omega"] * np.cos(r["theta"])
+    assert np.max(np.abs(momentum - force * r["time"])) < 1e-9
+    assert np.all(r["F_applied"][1:] == force)
+    assert r["theta"].min() < -0.01, "the payload lags behind the accelerating cart"
+
+
+def test_controller_with_recorded_inputs(plant_fmu, controller_fmu):
+    recorded = force_step(plant_fmu, 10.0, stop_time=2.0)
+    signal = np.array(
+        [tuple(row) for row in recorded[["time", "x", "v", "theta", "omega", "F_applied"]]],
+        dtype=[(n, float) for n in ("time", "x", "v", "theta", "omega", "F_applied")],
+    )
+    r = simulate_fmu(
+        controller_fmu,
+        stop_time=2.0,
+        step_size=H,
+        output_interval=H,
+        input=signal,
+        start_values={"epsilon": 4.0},
+        output=["F", "x_ref", "e", "N_hat"],
+    )
+    for name in ("F", "x_ref", "e", "N_hat"):
+        assert np.all(np.isfinite(r[name])), name
+    # The output after the step from t_k was computed from the inputs sampled at t_k.
+    x_sampled = np.interp(r["time"][1:] - H, recorded["time"], recorded["x"])
+    assert np.max(np.abs(r["e"][1:] - (x_sampled - r["x_ref"][1:]))) < 1e-9
+    # x_ref is eq. (23): the smooth part plus k_θ times the trapezoidal ∫θ of the samples.
+    t = recorded["time"][:-1]
+    integral = np.concatenate(([0.0], np.cumsum(0.5 * H * (recorded["theta"][1:-1] + recorded["theta"][:-2]))))
+    expected = smooth_reference(t, epsilon=4.0) + 3.5 * integral
+    assert np.max(np.abs(r["x_ref"][1:] - expected)) < 1e-9
+
+
+def smooth_reference(t, p_d=3.0, k_v=1.2, k_a=0.8, epsilon=4.0):
+    """The smooth part of eq. (23), for the paper's trajectory parameters."""
+    a = 2 * k_a * t / k_v - epsilon
+    b = 2 * p_d * k_a / k_v**2
+    return p_d / 2 + k_v**2 / (4 * k_a) * (np.log(np.cosh(a)) - np.log(np.cosh(a - b)))

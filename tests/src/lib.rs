@@ -1,0 +1,179 @@
+//! A native co-simulation master over the packaged FMUs, built on the `fmi` importer:
+//! it loads `target/fmu/fmu_plant.fmu` and `target/fmu/fmu_controller.fmu` exactly as
+//! any FMI tool would (never by linking the FMU crates), applies a load case by the
+//! plant's parameters, and couples the two by Gauss–Seidel (controller first) or Jacobi,
+//! the same two couplings as `crane::runner`.
+
+use crane::paper::{Case, Method};
+use crane::plant::DisturbanceModel;
+use crane::runner::Coupling;
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+use std::path::PathBuf;
+
+/// Where `scripts/package.sh` writes the FMUs.
+pub fn fmu_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu")
+}
+
+/// Opens a packaged FMU by model identifier; panics with the fix when it is missing.
+pub fn import(id: &str) -> Fmi2Import {
+    let path = fmu_dir().join(format!("{id}.fmu"));
+    assert!(
+        path.exists(),
+        "{} is missing: run scripts/package.sh first",
+        path.display()
+    );
+    fmi::import::from_path(&path)
+        .unwrap_or_else(|e| panic!("cannot import {}: {e}", path.display()))
+}
+
+/// Value reference of variable `name`, read from the FMU's own modelDescription.xml.
+pub fn vr(fmu: &Fmi2Import, name: &str) -> u32 {
+    fmu.model_description()
+        .model_variable_by_name(name)
+        .unwrap_or_else(|_| panic!("no variable {name}"))
+        .value_reference
+}
+
+/// One communication point of a closed loop: the plant's outputs at `t` and the force
+/// the controller computed from them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    /// Communication point [s].
+    pub t: f64,
+    /// `x, v, theta, omega, F_applied` of the plant at `t`.
+    pub plant: [f64; 5],
+    /// `F` of the controller after its step at `t`.
+    pub force: f64,
+}
+
+const PLANT_OUTPUTS: [&str; 5] = ["x", "v", "theta", "omega", "F_applied"];
+
+fn check<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, String> {
+    r.map_err(|e| format!("{what}: {e:?}"))
+}
+
+fn initialise(instance: &mut InstanceCS, t_end: f64) -> Result<(), String> {
+    check("setup", instance.setup_experiment(None, 0.0, Some(t_end)))?;
+    check("enter init", Common::enter_initialization_mode(instance))?;
+    check("exit init", Common::exit_initialization_mode(instance))?;
+    Ok(())
+}
+
+/// Sets the plant parameters of `case` and the controller parameters of `method` in
+/// the freshly instantiated FMUs.
+fn configure(
+    plant_fmu: &Fmi2Import,
+    plant: &mut InstanceCS,
+    controller_fmu: &Fmi2Import,
+    controller: &mut InstanceCS,
+    case: Case,
+    method: Method,
+) -> Result<(), String> {
+    let c = case.plant().params;
+    check(
+        "plant parameters",
+        plant.set_real(
+            &[vr(plant_fmu, "m"), vr(plant_fmu, "L")],
+            &[c.payload_mass, c.cable_length],
+        ),
+    )?;
+    let disturbance = match case.plant().disturbance {
+        DisturbanceModel::None => 1,
+        DisturbanceModel::Paper => 2,
+    };
+    check(
+        "disturbance",
+        plant.set_integer(&[vr(plant_fmu, "disturbance")], &[disturbance]),
+    )?;
+    let (law, epsilon) = match method {
+        Method::ProposedPrinted => (1, 0.1),
+        Method::ProposedReproduced => (1, 4.0),
+        Method::Wu => (2, 0.1),
+        Method::Lei => (3, 0.1),
+    };
+    check(
+        "law",
+        controller.set_integer(&[vr(controller_fmu, "law")], &[law]),
+    )?;
+    check(
+        "epsilon",
+        controller.set_real(&[vr(controller_fmu, "epsilon")], &[epsilon]),
+    )?;
+    Ok(())
+}
+
+/// Runs `case` with `method` for `steps` steps of `h` through the two FMUs.
+pub fn closed_loop(
+    case: Case,
+    method: Method,
+    coupling: Coupling,
+    h: f64,
+    steps: usize,
+) -> Result<Vec<Sample>, String> {
+    let (plant_fmu, controller_fmu) = (import("fmu_plant"), import("fmu_controller"));
+    let mut plant = check(
+        "instantiate plant",
+        plant_fmu.instantiate_cs("plant", false, true),
+    )?;
+    let mut controller = check(
+        "instantiate controller",
+        controller_fmu.instantiate_cs("controller", false, true),
+    )?;
+    configure(
+        &plant_fmu,
+        &mut plant,
+        &controller_fmu,
+        &mut controller,
+        case,
+        method,
+    )?;
+    let t_end = steps as f64 * h;
+    initialise(&mut plant, t_end)?;
+    initialise(&mut controller, t_end)?;
+
+    let y_out: Vec<u32> = PLANT_OUTPUTS.iter().map(|n| vr(&plant_fmu, n)).collect();
+    let u_in: Vec<u32> = PLANT_OUTPUTS
+        .iter()
+        .map(|n| vr(&controller_fmu, n))
+        .collect();
+    let (force_out, force_in) = ([vr(&controller_fmu, "F")], [vr(&plant_fmu, "F")]);
+    let mut samples = Vec::with_capacity(steps);
+    let (mut y, mut force) = ([0.0; 5], [0.0]);
+    for k in 0..steps {
+        let t = k as f64 * h;
+        check("plant outputs", plant.get_real(&y_out, &mut y))?;
+        check("controller inputs", controller.set_real(&u_in, &y))?;
+        match coupling {
+            Coupling::GaussSeidel => {
+                check("controller step", controller.do_step(t, h, true))?;
+                check(
+                    "controller output",
+                    controller.get_real(&force_out, &mut force),
+                )?;
+                check("plant input", plant.set_real(&force_in, &force))?;
+                check("plant step", plant.do_step(t, h, true))?;
+            }
+            Coupling::Jacobi => {
+                // Both step on the previous exchange; the new force reaches the plant next step.
+                check("plant input", plant.set_real(&force_in, &force))?;
+                check("controller step", controller.do_step(t, h, true))?;
+                check("plant step", plant.do_step(t, h, true))?;
+                check(
+                    "controller output",
+                    controller.get_real(&force_out, &mut force),
+                )?;
+            }
+        }
+        let mut f = [0.0];
+        check("controller output", controller.get_real(&force_out, &mut f))?;
+        samples.push(Sample {
+            t,
+            plant: y,
+            force: f[0],
+        });
+    }
+    Ok(samples)
+}
