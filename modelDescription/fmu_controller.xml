@@ -1,0 +1,204 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{ea738d11-489c-a580-aec1-b1ac88335b4d}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true"/>
+  <UnitDefinitions>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/(rad.s)">
+      <BaseUnit m="1" rad="-1" s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Law">
+      <Enumeration>
+        <Item name="tde_smc" value="1" description="Proposed: time-delay estimation + sliding mode, eq. (18)"/>
+        <Item name="wu" value="2" description="Wu et al., nominal model"/>
+        <Item name="lei" value="3" description="Lei et al., nominal model (not reproduced: docs/baselines.md)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ForceSource">
+      <Enumeration>
+        <Item name="applied" value="1" description="F_applied from the plant: right under Gauss-Seidel and Jacobi coupling"/>
+        <Item name="own_output" value="2" description="The controller&apos;s previous output: right only without coupling delay"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="WuReading">
+      <Enumeration>
+        <Item name="literal" value="1" description="Every lost sign a minus, brackets as printed (reproduces the paper)"/>
+        <Item name="product" value="2" description="Reading R of the spec: -k_d k_p xi_dot - k_p xi"/>
+        <Item name="split" value="3" description="Reading B of the spec"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="LeiReading">
+      <Enumeration>
+        <Item name="gains_on_cart" value="1" description="k_p, k_d on the cart terms only (closest to the paper)"/>
+        <Item name="gains_on_chi" value="2" description="k_p, k_d on chi and its rate (reading R of the spec)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: refused calls and values, failed steps (always logged)"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="Every FMI call, with its arguments (debug)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="law" valueReference="0" description="Control law" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Law" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="1000000.0" start="35.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_x" valueReference="2" description="Sliding-surface gain k_x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="1e-6" max="1000000.0" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta" valueReference="3" description="Switching gain eta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="1000000.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="4" description="Reaching-law gain k" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="1e-6" max="1000000.0" start="40.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_d" valueReference="5" description="Target position P_d (all laws)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="3.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_v" valueReference="6" description="Trajectory velocity coefficient k_v" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="1e-6" max="1000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_a" valueReference="7" description="Trajectory acceleration coefficient k_a" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="1e-6" max="1000.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="epsilon" valueReference="8" description="Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ForceSource" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wu_k_d" valueReference="11" description="Wu et al.: k_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1000000.0" start="3.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="wu_k_E" valueReference="12" description="Wu et al.: k_E" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-6" max="1000000.0" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="wu_k_p" valueReference="13" description="Wu et al.: k_p" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="1e-6" max="1000000.0" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="wu_lambda" valueReference="14" description="Wu et al.: lambda" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="1e-6" max="1000000.0" start="1.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="wu_reading" valueReference="15" description="Wu et al.: reading of the garbled printed law" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="WuReading" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_k1" valueReference="16" description="Lei et al.: super-twisting gain k1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000000.0" start="1.35"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_k2" valueReference="17" description="Lei et al.: super-twisting integral gain k2" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000000.0" start="1.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_k_p" valueReference="18" description="Lei et al.: k_p" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="1e-6" max="1000000.0" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_k_d" valueReference="19" description="Lei et al.: k_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="1e-6" max="1000000.0" start="2.65"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_alpha1" valueReference="20" description="Lei et al.: alpha1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1e-6" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_alpha2" valueReference="21" description="Lei et al.: alpha2 (negative: the +alpha2 reading)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="3.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="lei_reading" valueReference="22" description="Lei et al.: reading of the garbled printed law" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="LeiReading" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="M_nom" valueReference="23" description="Baselines&apos; nominal cart mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="1000000.0" start="24.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_nom" valueReference="24" description="Baselines&apos; nominal payload mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="1000000.0" start="8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="L_nom" valueReference="25" description="Baselines&apos; nominal cable length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="1000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="g_nom" valueReference="26" description="Baselines&apos; nominal gravity" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.01" max="1000.0" start="9.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="x" valueReference="30" description="Cart position" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v" valueReference="31" description="Cart velocity" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta" valueReference="32" description="Swing angle" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="33" description="Swing rate" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_applied" valueReference="34" description="Force the plant applied over its last step" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F" valueReference="40" description="Force on the cart, held until the next step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_ref" valueReference="41" description="Reference position x_r (P_d for the baselines)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="e" valueReference="42" description="Tracking error e = x - x_r" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="s" valueReference="43" description="Sliding variable s (Wu: xi; Lei: its surface)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="N_hat" valueReference="44" description="Lumped-disturbance estimate (TDE; Lei: its integral term)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,131 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{57cc748c-4876-0bf6-57f8-e08855773813}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true"/>
+  <UnitDefinitions>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Disturbance">
+      <Enumeration>
+        <Item name="none" value="1" description="No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext)"/>
+        <Item name="paper" value="2" description="Friction and drag of the paper&apos;s section 6.4"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: refused calls and values, failed steps (always logged)"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="Every FMI call, with its arguments (debug)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="M" valueReference="0" description="Cart mass M" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="1000000.0" start="24.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="1" description="Payload mass m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="1000000.0" start="8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="L" valueReference="2" description="Cable length L" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="1000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="3" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.01" max="1000.0" start="9.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="disturbance" valueReference="4" description="State-dependent disturbance model" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Disturbance" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="h_max" valueReference="9" description="Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-7" max="0.01" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="F" valueReference="10" description="Force on the cart, held over the step" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d1_ext" valueReference="11" description="External matched disturbance on the cart" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d2_ext" valueReference="12" description="External mismatched disturbance on the swing" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x" valueReference="20" description="Cart position" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v" valueReference="21" description="Cart velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta" valueReference="22" description="Swing angle (0 = hanging down)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="23" description="Swing rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_applied" valueReference="24" description="Force integrated over the last step (0 before the first)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d1" valueReference="25" description="Total matched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
