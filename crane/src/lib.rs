@@ -10,13 +10,15 @@
 //! - [`control`]: the proposed TDE-SMC and the baselines of Wu et al. and Lei et al.;
 //! - [`metrics`]: `t_s`, `M_p`, `θ_max`, `E_ss`;
 //! - [`runner`]: Gauss–Seidel and Jacobi closed loops;
-//! - [`paper`]: load cases, methods and the published tables.
+//! - [`paper`]: load cases, methods and the published tables;
+//! - [`persist`]: the dynamic state as numbers, for an FMU's serialized state.
 #![forbid(unsafe_code)]
 
 pub mod control;
 mod error;
 pub mod metrics;
 pub mod paper;
+pub mod persist;
 pub mod plant;
 pub mod runner;
 pub mod trajectory;

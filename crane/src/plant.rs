@@ -31,6 +31,7 @@
 //! (zero-order hold).
 
 use crate::error::{Error, finite_input, finite_parameter, positive};
+use crate::persist::{Persist, take};
 
 /// Physical parameters of the crane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -369,6 +370,34 @@ impl Plant {
             d1: d1 + self.d1_ext,
             d2: d2 + self.d2_ext,
         }
+    }
+}
+
+impl Persist for Plant {
+    fn save(&self, out: &mut Vec<f64>) {
+        let s = &self.state;
+        out.extend([
+            s.x,
+            s.v,
+            s.theta,
+            s.omega,
+            self.d1_ext,
+            self.d2_ext,
+            self.outputs.f_applied,
+        ]);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let words: [f64; 7] = take(words, "plant state")?;
+        let names = ["x", "v", "theta", "omega", "d1_ext", "d2_ext", "F_applied"];
+        for (name, value) in names.into_iter().zip(words) {
+            finite_input(name, value)?;
+        }
+        let [x, v, theta, omega, d1_ext, d2_ext, f_applied] = words;
+        self.state = State { x, v, theta, omega };
+        (self.d1_ext, self.d2_ext) = (d1_ext, d2_ext);
+        self.outputs = self.outputs_at(f_applied);
+        Ok(())
     }
 }
 

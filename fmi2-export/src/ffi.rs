@@ -651,6 +651,94 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
     }
 }
 
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `c` is null or a live component of model `M`; `state` is null or a live state of
+/// this model; `size` is null or writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        guard::<M>(c, Call::FmuState, "fmi2SerializedFMUstateSize", |_| {
+            let out = slice_mut(size, 1, "size")?;
+            if state.is_null() {
+                return Err("FMUstate is NULL".into());
+            }
+            out[0] = crate::state::serialize(&state_box::<M>(state)?.snapshot).len();
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`: `size` must be what `fmi2SerializedFMUstateSize` said.
+///
+/// # Safety
+/// `c` is null or a live component of model `M`; `state` is null or a live state of
+/// this model; `bytes` is null or holds `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        guard::<M>(c, Call::FmuState, "fmi2SerializeFMUstate", |_| {
+            if state.is_null() {
+                return Err("FMUstate is NULL".into());
+            }
+            let data = crate::state::serialize(&state_box::<M>(state)?.snapshot);
+            if size != data.len() {
+                return Err(format!(
+                    "size = {size}, the serialized state has {} bytes",
+                    data.len()
+                ));
+            }
+            let out = slice_mut(bytes.cast::<u8>(), size, "serializedState")?;
+            out.copy_from_slice(&data);
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: checks the format (see [`crate::state`]) before it makes
+/// a state (reusing `*state` if set).
+///
+/// # Safety
+/// `c` is null or a live component of model `M`; `bytes` is null or holds `size`
+/// bytes; `state` is null or writable and holds null or a live state of this model.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        guard::<M>(c, Call::FmuState, "fmi2DeSerializeFMUstate", |_| {
+            if state.is_null() {
+                return Err("FMUstate is NULL".into());
+            }
+            let data = slice(bytes.cast::<u8>(), size, "serializedState")?;
+            let snapshot = crate::state::deserialize::<M>(data)?;
+            if (*state).is_null() {
+                *state = Box::into_raw(Box::new(StateBox {
+                    magic: MAGIC,
+                    snapshot,
+                }))
+                .cast();
+            } else {
+                state_box::<M>(*state)?.snapshot = snapshot;
+            }
+            Ok(FMI2_OK)
+        })
+    }
+}
+
 /// A call this FMU does not support: logs and returns `fmi2Error`.
 ///
 /// # Safety
@@ -946,28 +1034,28 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _size: *mut usize,
+                s: Fmi2FmuState,
+                size: *mut usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2SerializedFMUstateSize") }
+                unsafe { serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _bytes: *mut Fmi2Byte,
-                _size: usize,
+                s: Fmi2FmuState,
+                bytes: *mut Fmi2Byte,
+                size: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2SerializeFMUstate") }
+                unsafe { serialize_fmu_state::<M>(c, s, bytes, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Fmi2Component,
-                _bytes: *const Fmi2Byte,
-                _size: usize,
-                _s: *mut Fmi2FmuState,
+                bytes: *const Fmi2Byte,
+                size: usize,
+                s: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2DeSerializeFMUstate") }
+                unsafe { deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(

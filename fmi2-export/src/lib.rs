@@ -5,6 +5,7 @@
 //!
 //! - [`table`]: the variable table, its range checks and the GUID;
 //! - [`instance`]: the state machine of the standard and the value dispatch;
+//! - [`state`]: the versioned byte format of a serialized FMU state;
 //! - `ffi`: the C types and every FMI 2.0 entry point behind one guard (null checks,
 //!   state check, `catch_unwind`, `Result` → status, logging through the host's
 //!   callback with the format `"%s"`). It is the only module with `unsafe`.
@@ -14,6 +15,7 @@
 
 pub mod ffi;
 pub mod instance;
+pub mod state;
 pub mod table;
 
 use table::{ModelInfo, Variable};
@@ -33,6 +35,14 @@ pub trait Model: Clone + Default + Send + 'static {
 
     /// Advances from communication point `t` by `h` [s].
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
+
+    /// Appends what the model holds beyond the table's parameters and inputs (which
+    /// [`state`] saves itself): its simulation objects' dynamic state and its outputs.
+    fn save_dynamic(&self, out: &mut Vec<f64>);
+
+    /// Takes back what [`Model::save_dynamic`] wrote, into a model whose parameters and
+    /// inputs are already restored.
+    fn restore_dynamic(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), String>;
 }
 
 /// Log categories of every FMU (`<LogCategories>`), with their descriptions.

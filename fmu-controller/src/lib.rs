@@ -12,6 +12,7 @@ use crane::control::{
     ControlOutput, Controller, ForceSource, Law, Lei, LeiParams, LeiReading, Measurement, TdeSmc,
     TdeSmcParams, Wu, WuParams, WuReading,
 };
+use crane::persist::Persist;
 use crane::plant::CraneParams;
 use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
 use fmi2_export::{Model, real_input, real_output, real_parameter};
@@ -433,6 +434,41 @@ impl Model for ControllerFmu {
         let controller = self.controller.as_mut().ok_or("not initialised")?;
         self.out = controller.sample(t, &self.y).map_err(|e| e.to_string())?;
         Ok(())
+    }
+
+    fn save_dynamic(&self, out: &mut Vec<f64>) {
+        let o = &self.out;
+        out.extend([o.force, o.x_ref, o.e, o.s, o.n_hat]);
+        out.push(f64::from(u8::from(self.controller.is_some())));
+        if let Some(controller) = &self.controller {
+            controller.save(out);
+        }
+    }
+
+    fn restore_dynamic(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), String> {
+        let mut o = [0.0; 5];
+        for slot in &mut o {
+            *slot = *words.next().ok_or("missing outputs")?;
+        }
+        let [force, x_ref, e, s, n_hat] = o;
+        self.out = ControlOutput {
+            force,
+            x_ref,
+            e,
+            s,
+            n_hat,
+        };
+        match words.next() {
+            Some(0.0) => Ok(()),
+            Some(1.0) => {
+                let out = self.out;
+                self.initialize(0.0)?;
+                self.out = out;
+                let controller = self.controller.as_mut().ok_or("not initialised")?;
+                controller.restore(words).map_err(|e| e.to_string())
+            }
+            _ => Err("invalid controller flag".into()),
+        }
     }
 }
 

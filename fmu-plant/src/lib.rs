@@ -8,6 +8,7 @@
 //! integrated over the last step `F_applied` (what the TDE needs under any coupling),
 //! and the total disturbances `d1, d2` at the end of the step.
 
+use crane::persist::Persist;
 use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
 use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
 use fmi2_export::{Model, real_input, real_output, real_parameter};
@@ -241,6 +242,26 @@ impl Model for PlantFmu {
             .set_external_disturbance(self.d1_ext, self.d2_ext)
             .and_then(|()| plant.step(self.force, h))
             .map_err(|e| e.to_string())
+    }
+
+    fn save_dynamic(&self, out: &mut Vec<f64>) {
+        out.push(f64::from(u8::from(self.plant.is_some())));
+        if let Some(plant) = &self.plant {
+            plant.save(out);
+        }
+    }
+
+    fn restore_dynamic(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), String> {
+        match words.next() {
+            Some(0.0) => Ok(()),
+            Some(1.0) => {
+                let mut plant = Plant::new(self.config).map_err(|e| e.to_string())?;
+                plant.restore(words).map_err(|e| e.to_string())?;
+                self.plant = Some(plant);
+                Ok(())
+            }
+            _ => Err("invalid plant flag".into()),
+        }
     }
 }
 

@@ -204,6 +204,7 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
             ("modelIdentifier", info.model_identifier),
             ("canHandleVariableCommunicationStepSize", "true"),
             ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
         ],
     )?;
 

@@ -382,3 +382,89 @@ fn fmu_state_round_trip_continues_bit_identically() {
     let again = run(&mut p);
     assert_eq!(first.map(f64::to_bits), again.map(f64::to_bits));
 }
+
+/// Steps the controller from `from` to `to` on synthetic measurements; returns the forces.
+fn drive_controller(fmu: &Fmi2Import, c: &mut InstanceCS, from: usize, to: usize) -> Vec<u64> {
+    let h = 1e-3;
+    let inputs = ["x", "v", "theta", "omega", "F_applied"].map(|n| vr(fmu, n));
+    let mut forces = Vec::new();
+    for k in from..to {
+        let t = k as f64 * h;
+        let y = [
+            0.4 * t * t,
+            0.8 * t,
+            0.05 * (3.0 * t).sin(),
+            0.15 * (3.0 * t).cos(),
+            20.0 * (t * 7.0).sin(),
+        ];
+        c.set_real(&inputs, &y).unwrap();
+        c.do_step(t, h, true).unwrap();
+        let mut f = [0.0];
+        c.get_real(&[vr(fmu, "F")], &mut f).unwrap();
+        forces.push(f[0].to_bits());
+    }
+    forces
+}
+
+#[test]
+fn serialized_states_continue_bit_identically_and_bad_bytes_are_refused() {
+    // Controller, mid-manoeuvre.
+    let fmu = import("fmu_controller");
+    let mut c = initialised(&fmu, "serialize-controller", 1.0);
+    drive_controller(&fmu, &mut c, 0, 300);
+    let saved = c.get_fmu_state().unwrap();
+    let bytes = c.serialize_fmu_state(&saved).unwrap();
+    let first = drive_controller(&fmu, &mut c, 300, 600);
+    let restored = c.deserialize_fmu_state(&bytes).unwrap();
+    c.set_fmu_state(&restored).ok().unwrap();
+    assert_eq!(first, drive_controller(&fmu, &mut c, 300, 600));
+
+    // Plant, mid-manoeuvre.
+    let plant = import("fmu_plant");
+    let mut p = initialised(&plant, "serialize-plant", 1.0);
+    let h = 1e-3;
+    p.set_real(&[vr(&plant, "F")], &[40.0]).unwrap();
+    for k in 0..150 {
+        p.do_step(k as f64 * h, h, true).unwrap();
+    }
+    let plant_saved = p.get_fmu_state().unwrap();
+    let plant_bytes = p.serialize_fmu_state(&plant_saved).unwrap();
+    let run = |p: &mut InstanceCS| {
+        for k in 150..400 {
+            p.do_step(k as f64 * h, h, true).unwrap();
+        }
+        let mut y = [0.0; 4];
+        p.get_real(&["x", "v", "theta", "omega"].map(|n| vr(&plant, n)), &mut y)
+            .unwrap();
+        y.map(f64::to_bits)
+    };
+    let first = run(&mut p);
+    let restored = p.deserialize_fmu_state(&plant_bytes).unwrap();
+    p.set_fmu_state(&restored).ok().unwrap();
+    assert_eq!(first, run(&mut p));
+
+    // Bad bytes: each refused with its own reason, in a fresh instance each time.
+    let mut wrong_version = bytes.clone();
+    wrong_version[16] ^= 0xff;
+    let mut corrupted = bytes.clone();
+    corrupted[0] = b'X';
+    let mut longer = bytes.clone();
+    longer.push(0);
+    let cases: [(&str, &[u8], &str); 5] = [
+        ("truncated", &bytes[..bytes.len() - 3], "truncated"),
+        ("corrupted", &corrupted, "not a serialized state"),
+        ("version", &wrong_version, "format version"),
+        ("other-model", &plant_bytes, "another model"),
+        ("longer", &longer, "more than it describes"),
+    ];
+    for (tag, data, reason) in cases {
+        let name = format!("deserialize-{tag}");
+        let mut c = initialised(&fmu, &name, 1.0);
+        assert!(c.deserialize_fmu_state(data).is_err(), "{tag}");
+        assert!(
+            logged(&name).iter().any(|m| m.contains(reason)),
+            "{tag}: {:?}",
+            logged(&name)
+        );
+    }
+}

@@ -19,6 +19,7 @@
 
 use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
 use crate::error::{Error, finite_parameter, non_negative, positive};
+use crate::persist::Persist;
 use crate::plant::CraneParams;
 
 /// Which reading of the printed law (module docs).
@@ -162,5 +163,20 @@ impl Controller for Lei {
             s,
             n_hat: observer,
         })
+    }
+}
+
+impl Persist for Lei {
+    fn save(&self, out: &mut Vec<f64>) {
+        self.clock.save(out);
+        self.sgn_integral.save(out);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let (mut clock, mut integral) = (self.clock, self.sgn_integral);
+        clock.restore(words)?;
+        integral.restore(words)?;
+        (self.clock, self.sgn_integral) = (clock, integral);
+        Ok(())
     }
 }

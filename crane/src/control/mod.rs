@@ -19,6 +19,7 @@ pub use tde_smc::{ForceSource, TdeSmc, TdeSmcParams};
 pub use wu::{Wu, WuParams, WuReading};
 
 use crate::error::{Error, finite_input};
+use crate::persist::{Persist, take};
 use crate::plant::PlantOutputs;
 
 /// What a controller samples at a communication point.
@@ -142,6 +143,30 @@ impl Clock {
     }
 }
 
+impl Persist for Clock {
+    fn save(&self, out: &mut Vec<f64>) {
+        out.extend([
+            f64::from(u8::from(self.last.is_some())),
+            self.last.unwrap_or(0.0),
+        ]);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let [sampled, last] = take(words, "clock")?;
+        self.last = match sampled {
+            0.0 => None,
+            1.0 => Some(finite_input("last sample time", last)?),
+            _ => {
+                return Err(Error::NonFinite {
+                    name: "clock flag",
+                    value: sampled,
+                });
+            }
+        };
+        Ok(())
+    }
+}
+
 /// Trapezoidal integral `∫₀ᵗ y dτ` of a sampled signal.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Integral {
@@ -159,6 +184,37 @@ impl Integral {
     pub(crate) fn commit(&mut self, value: f64, y: f64) {
         self.value = value;
         self.last = y;
+    }
+}
+
+impl Persist for Integral {
+    fn save(&self, out: &mut Vec<f64>) {
+        out.extend([self.value, self.last]);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let [value, last] = take(words, "integral")?;
+        self.value = finite_input("integral", value)?;
+        self.last = finite_input("integrand", last)?;
+        Ok(())
+    }
+}
+
+impl Persist for Law {
+    fn save(&self, out: &mut Vec<f64>) {
+        match self {
+            Law::TdeSmc(c) => c.save(out),
+            Law::Wu(c) => c.save(out),
+            Law::Lei(c) => c.save(out),
+        }
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        match self {
+            Law::TdeSmc(c) => c.restore(words),
+            Law::Wu(c) => c.restore(words),
+            Law::Lei(c) => c.restore(words),
+        }
     }
 }
 

@@ -31,7 +31,8 @@
 //! tests show that such a `Λ` makes the loop diverge.
 
 use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
-use crate::error::{Error, non_negative, positive};
+use crate::error::{Error, finite_input, non_negative, positive};
+use crate::persist::{Persist, take};
 use crate::trajectory::{Trajectory, TrajectoryParams};
 
 /// Which force the time-delay estimate (8) pairs with the measured acceleration.
@@ -160,6 +161,26 @@ impl Controller for TdeSmc {
             s,
             n_hat,
         })
+    }
+}
+
+impl Persist for TdeSmc {
+    fn save(&self, out: &mut Vec<f64>) {
+        let m = &self.memory;
+        m.clock.save(out);
+        out.extend([m.v, m.force]);
+        m.theta_integral.save(out);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let mut m = self.memory;
+        m.clock.restore(words)?;
+        let [v, force] = take(words, "TDE memory")?;
+        m.v = finite_input("v", v)?;
+        m.force = finite_input("F", force)?;
+        m.theta_integral.restore(words)?;
+        self.memory = m;
+        Ok(())
     }
 }
 

@@ -23,6 +23,7 @@
 
 use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force};
 use crate::error::{Error, finite_parameter, positive};
+use crate::persist::Persist;
 use crate::plant::CraneParams;
 
 /// Where the printed law's lost signs and brackets go (module docs).
@@ -147,5 +148,20 @@ impl Controller for Wu {
             s: xi,
             n_hat: 0.0,
         })
+    }
+}
+
+impl Persist for Wu {
+    fn save(&self, out: &mut Vec<f64>) {
+        self.clock.save(out);
+        self.sin_integral.save(out);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let (mut clock, mut integral) = (self.clock, self.sin_integral);
+        clock.restore(words)?;
+        integral.restore(words)?;
+        (self.clock, self.sin_integral) = (clock, integral);
+        Ok(())
     }
 }
