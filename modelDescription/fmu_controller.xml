@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{ea738d11-489c-a580-aec1-b1ac88335b4d}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{281c85b7-7e00-b4d6-30e4-e2014f054e6b}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -26,6 +26,9 @@
     <Unit name="1/s2">
       <BaseUnit s="-2"/>
     </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
@@ -33,9 +36,6 @@
     <Unit name="rad/s">
       <BaseUnit rad="1" s="-1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
-    </Unit>
-    <Unit name="N">
-      <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -154,6 +154,12 @@
     <ScalarVariable name="g_nom" valueReference="26" description="Baselines&apos; nominal gravity" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.01" max="1000.0" start="9.8"/>
     </ScalarVariable>
+    <ScalarVariable name="limit_force" valueReference="27" description="Limit the force to |F| &lt;= F_max (off by default, as in the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_max" valueReference="28" description="Force limit F_max, when limit_force is on" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.001" max="1000000000.0" start="1000.0"/>
+    </ScalarVariable>
     <ScalarVariable name="x" valueReference="30" description="Cart position" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
@@ -187,18 +193,18 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

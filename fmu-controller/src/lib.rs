@@ -6,11 +6,13 @@
 //! step; `F` does not depend on the inputs within a step (no direct feedthrough). The
 //! TDE uses by default the plant's `F_applied`, which keeps the estimate right under
 //! Gauss–Seidel and Jacobi coupling alike (`force_source`). The baselines use their own
-//! nominal model `M_nom, m_nom, L_nom, g_nom`. Start values are the paper's.
+//! nominal model `M_nom, m_nom, L_nom, g_nom`. An optional actuator limit
+//! `|F| ≤ F_max` (`limit_force`, off by default) applies to every law. Start values
+//! are the paper's.
 
 use crane::control::{
-    ControlOutput, Controller, ForceSource, Law, Lei, LeiParams, LeiReading, Measurement, TdeSmc,
-    TdeSmcParams, Wu, WuParams, WuReading,
+    ControlOutput, Controller, ForceSource, Law, Lei, LeiParams, LeiReading, Limited, Measurement,
+    TdeSmc, TdeSmcParams, Wu, WuParams, WuReading,
 };
 use crane::persist::Persist;
 use crane::plant::CraneParams;
@@ -37,8 +39,10 @@ pub struct ControllerFmu {
     wu: WuParams,
     lei: LeiParams,
     nominal: CraneParams,
+    limit_force: bool,
+    f_max: f64,
     y: Measurement,
-    controller: Option<Law>,
+    controller: Option<Limited>,
     out: ControlOutput,
 }
 
@@ -50,6 +54,8 @@ impl Default for ControllerFmu {
             wu: WuParams::PAPER,
             lei: LeiParams::PAPER,
             nominal: CraneParams::NOMINAL,
+            limit_force: false,
+            f_max: 1000.0,
             y: Measurement::default(),
             controller: None,
             out: ControlOutput::default(),
@@ -128,7 +134,7 @@ const BIG: Option<f64> = Some(1e6);
 const TINY: Option<f64> = Some(1e-6);
 const ZERO: Option<f64> = Some(0.0);
 
-static VARIABLES: [Variable<ControllerFmu>; 37] = [
+static VARIABLES: [Variable<ControllerFmu>; 39] = [
     enum_parameter!(
         0,
         "law",
@@ -348,6 +354,30 @@ static VARIABLES: [Variable<ControllerFmu>; 37] = [
         Some(1e3),
         nominal.gravity
     ),
+    Variable {
+        vr: 27,
+        name: "limit_force",
+        description: "Limit the force to |F| <= F_max (off by default, as in the paper)",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        ty: Type::Boolean,
+        get: |m| Value::Boolean(m.limit_force),
+        set: Some(|m, v| {
+            if let Value::Boolean(b) = v {
+                m.limit_force = b;
+            }
+        }),
+    },
+    real_parameter!(
+        28,
+        "F_max",
+        "Force limit F_max, when limit_force is on",
+        Some("N"),
+        Some(1e-3),
+        Some(1e9),
+        f_max
+    ),
     real_input!(30, "x", "Cart position", Some("m"), y.x),
     real_input!(31, "v", "Cart velocity", Some("m/s"), y.v),
     real_input!(32, "theta", "Swing angle", Some("rad"), y.theta),
@@ -425,7 +455,11 @@ impl Model for ControllerFmu {
             })
             .map(Law::Lei),
         };
-        self.controller = Some(law.map_err(|e| e.to_string())?);
+        let f_max = self.limit_force.then_some(self.f_max);
+        self.controller = Some(
+            law.and_then(|law| Limited::new(law, f_max))
+                .map_err(|e| e.to_string())?,
+        );
         self.out = ControlOutput::default();
         Ok(())
     }

@@ -468,3 +468,52 @@ fn serialized_states_continue_bit_identically_and_bad_bytes_are_refused() {
         );
     }
 }
+
+#[test]
+fn the_optional_force_limit_clamps_every_law() {
+    let fmu = import("fmu_controller");
+    for law in [1, 2, 3] {
+        let name = format!("limit-{law}");
+        let mut c = instance(&fmu, &name);
+        c.set_integer(&[vr(&fmu, "law")], &[law]).unwrap();
+        c.set_boolean(&[vr(&fmu, "limit_force")], &[1]).unwrap();
+        c.set_real(&[vr(&fmu, "F_max"), vr(&fmu, "P_d")], &[2.0, 30.0])
+            .unwrap();
+        c.setup_experiment(None, 0.0, Some(1.0)).unwrap();
+        Common::enter_initialization_mode(&mut c).unwrap();
+        Common::exit_initialization_mode(&mut c).unwrap();
+        c.do_step(0.0, 1e-3, true).unwrap();
+        let mut f = [0.0];
+        c.get_real(&[vr(&fmu, "F")], &mut f).unwrap();
+        assert_eq!(f[0], 2.0, "law {law}: a 30 m target asks for more than 2 N");
+    }
+}
+
+#[test]
+fn debug_logging_honours_the_categories_and_errors_always_log() {
+    let fmu = import("fmu_plant");
+    let calls = |name: &str| {
+        logged(name)
+            .iter()
+            .filter(|m| m.starts_with("fmi2DoStep"))
+            .count()
+    };
+    let mut quiet = initialised(&fmu, "log-quiet", 1.0);
+    Common::set_debug_logging(&mut quiet, false, &[]).unwrap();
+    quiet.do_step(0.0, 1e-3, true).unwrap();
+    assert_eq!(calls("log-quiet"), 0);
+    assert!(quiet.do_step(5.0, 1e-3, true).is_err());
+    assert!(
+        logged("log-quiet")
+            .iter()
+            .any(|m| m.contains("currentCommunicationPoint")),
+        "errors always log"
+    );
+
+    let mut traced = initialised(&fmu, "log-calls", 1.0);
+    Common::set_debug_logging(&mut traced, false, &[]).unwrap();
+    Common::set_debug_logging(&mut traced, true, &["logCalls"]).unwrap();
+    traced.do_step(0.0, 1e-3, true).unwrap();
+    assert_eq!(calls("log-calls"), 1);
+    assert!(Common::set_debug_logging(&mut traced, true, &["noSuchCategory"]).is_err());
+}

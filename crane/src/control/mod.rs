@@ -104,6 +104,49 @@ impl Controller for Law {
     }
 }
 
+/// Any law behind an actuator limit `|F| ≤ F_max` (`None`: no limit). The TDE's
+/// own-output memory keeps the force actually sent, so both force sources stay right.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limited {
+    /// The law.
+    pub law: Law,
+    /// The limit `F_max` [N].
+    pub f_max: Option<f64>,
+}
+
+impl Limited {
+    /// Refuses a limit that is not finite and `> 0`.
+    pub fn new(law: Law, f_max: Option<f64>) -> Result<Self, Error> {
+        if let Some(f_max) = f_max {
+            crate::error::positive("F_max", f_max)?;
+        }
+        Ok(Self { law, f_max })
+    }
+}
+
+impl Controller for Limited {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        let mut out = self.law.sample(t, y)?;
+        if let Some(f_max) = self.f_max {
+            out.force = out.force.clamp(-f_max, f_max);
+            if let Law::TdeSmc(c) = &mut self.law {
+                c.hold(out.force);
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl Persist for Limited {
+    fn save(&self, out: &mut Vec<f64>) {
+        self.law.save(out);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        self.law.restore(words)
+    }
+}
+
 /// `sgn` with `sgn(0) = 0` (paper eq. 14).
 #[inline]
 pub(crate) fn sgn(s: f64) -> f64 {

@@ -115,6 +115,12 @@ impl TdeSmc {
     pub fn params(&self) -> &TdeSmcParams {
         &self.params
     }
+
+    /// Records that the force actually sent after the last sample was `force` (an
+    /// actuator limit changed it): the own-output estimate pairs with that.
+    pub(crate) fn hold(&mut self, force: f64) {
+        self.memory.force = force;
+    }
 }
 
 impl Controller for TdeSmc {
@@ -230,6 +236,22 @@ mod tests {
             Err(Error::Parameter { name: "t", .. })
         ));
         assert_eq!(c, before);
+    }
+
+    #[test]
+    fn a_force_limit_clamps_and_the_own_output_memory_keeps_the_sent_force() {
+        use crate::control::{Law, Limited};
+        let p = TdeSmcParams {
+            force_source: ForceSource::OwnOutput,
+            ..TdeSmcParams::PAPER
+        };
+        let mut c = Limited::new(Law::TdeSmc(TdeSmc::new(p).unwrap()), Some(100.0)).unwrap();
+        // ϵ = 0.1 asks for several kN at t = 0.
+        assert_eq!(c.sample(0.0, &Measurement::default()).unwrap().force, 100.0);
+        let n_hat = c.sample(1e-3, &Measurement::default()).unwrap().n_hat;
+        assert_eq!(n_hat, 100.0, "Ñ = F_sent − Λ·0");
+        assert!(Limited::new(c.law.clone(), Some(0.0)).is_err());
+        assert!(Limited::new(c.law.clone(), Some(f64::NAN)).is_err());
     }
 
     #[test]
