@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{57cc748c-4876-0bf6-57f8-e08855773813}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
+  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -43,7 +43,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: refused calls and values, failed steps (always logged)"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logCalls" description="Every FMI call, with its arguments (debug)"/>
+    <Category name="logCalls" description="Every FMI call by name (debug)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>

@@ -52,7 +52,7 @@ pub const LOG_CATEGORIES: [(&str, &str); 3] = [
         "Errors: refused calls and values, failed steps (always logged)",
     ),
     ("logStatusWarning", "Warnings"),
-    ("logCalls", "Every FMI call, with its arguments (debug)"),
+    ("logCalls", "Every FMI call by name (debug)"),
 ];
 
 /// The GUID of model `M`, as compiled into its library and written into its XML.

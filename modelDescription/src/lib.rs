@@ -205,6 +205,7 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
             ("canHandleVariableCommunicationStepSize", "true"),
             ("canGetAndSetFMUstate", "true"),
             ("canSerializeFMUstate", "true"),
+            ("canNotUseMemoryManagementFunctions", "true"),
         ],
     )?;
 
