@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 
 cargo build --release -p fmu-plant -p fmu-controller
 mkdir -p target/fmu
-for id in fmu_plant fmu_controller; do
+for pair in fmu_plant:pack_plant fmu_controller:pack_controller; do
+  id=${pair%%:*} example=${pair##*:}
   so="target/release/lib${id}.so"
   # The .so must need nothing beyond the C runtime.
   extra=$(ldd "$so" | awk '{print $1}' | grep -vE '^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|/lib64/ld-linux-x86-64\.so\.2)$' || true)
@@ -16,6 +17,6 @@ for id in fmu_plant fmu_controller; do
     echo "error: $so depends on: $extra" >&2
     exit 1
   fi
-  cargo run --quiet --release -p "${id//_/-}" --example package -- "$so" "target/fmu/${id}.fmu"
+  cargo run --quiet --release -p "${id//_/-}" --example "$example" -- "$so" "target/fmu/${id}.fmu"
   echo "packed target/fmu/${id}.fmu"
 done

@@ -389,8 +389,8 @@ pub fn documentation<M: Model>() -> String {
     )
 }
 
-/// The command line of the `package` examples: `package <library.so> <out.fmu>`
-/// packs, `package --xml <out.xml>` writes the XML alone.
+/// The command line of the `pack_*` examples: `<library.so> <out.fmu>` packs,
+/// `--xml <out.xml>` writes the XML alone.
 pub fn cli<M: Model>() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.as_slice() {
@@ -398,7 +398,7 @@ pub fn cli<M: Model>() {
             std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
         }),
         [library, out] => pack::<M>(Path::new(library), Path::new(out)),
-        _ => Err("usage: package <library.so> <out.fmu> | package --xml <out.xml>".into()),
+        _ => Err("usage: <library.so> <out.fmu> | --xml <out.xml>".into()),
     };
     if let Err(e) = result {
         eprintln!("{e}");

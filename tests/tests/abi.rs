@@ -117,30 +117,62 @@ fn c_types_match_the_official_headers_bindings() {
     );
 }
 
-/// The function names of `fmi2Functions.h`, the standard's header.
-fn standard_function_names() -> Vec<String> {
-    let header = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/reference/fmi-2.0.5/headers/fmi2Functions.h"
-    );
-    let text = std::fs::read_to_string(header).unwrap_or_else(|e| panic!("{header}: {e}"));
-    text.lines()
-        .filter_map(|l| l.trim().strip_prefix("#define fmi2"))
-        .filter_map(|rest| rest.split_whitespace().next().map(|n| format!("fmi2{n}")))
-        .filter(|n| !n.contains('(') && n != "fmi2Functions_h" && n != "fmi2Version")
-        .collect()
-}
+/// Every function `fmi2Functions.h` of FMI 2.0.5 declares, in its order.
+const FMI2_FUNCTIONS: [&str; 44] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
 
 #[test]
 fn every_fmi2_function_is_exported() {
-    let names = standard_function_names();
-    assert_eq!(names.len(), 44, "{names:?}");
     for id in ["fmu_plant", "fmu_controller"] {
         let fmu = import(id);
         let so = fmu.archive_path().join(format!("binaries/linux64/{id}.so"));
         // SAFETY: loading our own FMU library, which has no initialisers with side effects.
         let lib = unsafe { libloading::Library::new(&so) }.unwrap();
-        for name in &names {
+        for name in FMI2_FUNCTIONS {
             // SAFETY: only the symbol's presence is checked; it is not called.
             let symbol = unsafe { lib.get::<*const ()>(name.as_bytes()) };
             assert!(symbol.is_ok(), "{id} does not export {name}");

@@ -1,5 +1,0 @@
-//! Packs the controller FMU: `cargo run --release -p fmu-controller --example package -- <libfmu_controller.so> <out.fmu>`.
-
-fn main() {
-    model_description::cli::<fmu_controller::ControllerFmu>();
-}
