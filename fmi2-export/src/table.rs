@@ -339,3 +339,32 @@ macro_rules! real_output {
         }
     };
 }
+
+/// An `Enumeration` parameter (`fixed`, `exact`) over `items`, mapped by position to
+/// and from the Rust enum values `[$variant, …]` in the field path `$field`.
+#[macro_export]
+macro_rules! enum_parameter {
+    ($vr:expr, $name:expr, $description:expr, $type_name:expr, $items:expr, [$($variant:expr),+], $($field:ident).+) => {
+        $crate::table::Variable {
+            vr: $vr,
+            name: $name,
+            description: $description,
+            causality: $crate::table::Causality::Parameter,
+            variability: $crate::table::Variability::Fixed,
+            initial: Some($crate::table::Initial::Exact),
+            ty: $crate::table::Type::Enumeration { name: $type_name, items: $items },
+            get: |m| {
+                let variants = [$($variant),+];
+                $crate::table::Value::Integer(variants.iter().position(|v| *v == m.$($field).+).map_or(1, |i| i as i32 + 1))
+            },
+            set: Some(|m, v| {
+                let variants = [$($variant),+];
+                if let $crate::table::Value::Integer(i) = v {
+                    if let Some(variant) = usize::try_from(i - 1).ok().and_then(|i| variants.get(i)) {
+                        m.$($field).+ = *variant;
+                    }
+                }
+            }),
+        }
+    };
+}

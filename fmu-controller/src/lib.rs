@@ -17,7 +17,7 @@ use crane::control::{
 use crane::persist::Persist;
 use crane::plant::CraneParams;
 use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
-use fmi2_export::{Model, real_input, real_output, real_parameter};
+use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// Which law computes the force.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -61,33 +61,6 @@ impl Default for ControllerFmu {
             out: ControlOutput::default(),
         }
     }
-}
-
-/// An enumeration parameter over `items`, mapped to and from a Rust enum by index.
-macro_rules! enum_parameter {
-    ($vr:expr, $name:expr, $description:expr, $type_name:expr, $items:expr, [$($variant:expr),+], $($field:ident).+) => {
-        Variable {
-            vr: $vr,
-            name: $name,
-            description: $description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            ty: Type::Enumeration { name: $type_name, items: $items },
-            get: |m| {
-                let variants = [$($variant),+];
-                Value::Integer(variants.iter().position(|v| *v == m.$($field).+).map_or(1, |i| i as i32 + 1))
-            },
-            set: Some(|m, v| {
-                let variants = [$($variant),+];
-                if let Value::Integer(i) = v {
-                    if let Some(variant) = usize::try_from(i - 1).ok().and_then(|i| variants.get(i)) {
-                        m.$($field).+ = *variant;
-                    }
-                }
-            }),
-        }
-    };
 }
 
 const LAWS: &[(&str, &str)] = &[

@@ -10,8 +10,8 @@
 
 use crane::persist::Persist;
 use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
-use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
-use fmi2_export::{Model, real_input, real_output, real_parameter};
+use fmi2_export::table::{ModelInfo, Variable};
+use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// The plant FMU's data: parameters, inputs and, after initialisation, the plant.
 #[derive(Clone, Debug, Default)]
@@ -87,30 +87,15 @@ static VARIABLES: [Variable<PlantFmu>; 20] = [
         Some(1e3),
         config.params.gravity
     ),
-    Variable {
-        vr: 4,
-        name: "disturbance",
-        description: "State-dependent disturbance model",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        ty: Type::Enumeration {
-            name: "Disturbance",
-            items: DISTURBANCES,
-        },
-        get: |m| {
-            Value::Integer(match m.config.disturbance {
-                DisturbanceModel::None => 1,
-                DisturbanceModel::Paper => 2,
-            })
-        },
-        set: Some(|m, v| {
-            m.config.disturbance = match v {
-                Value::Integer(2) => DisturbanceModel::Paper,
-                _ => DisturbanceModel::None,
-            }
-        }),
-    },
+    enum_parameter!(
+        4,
+        "disturbance",
+        "State-dependent disturbance model",
+        "Disturbance",
+        DISTURBANCES,
+        [DisturbanceModel::None, DisturbanceModel::Paper],
+        config.disturbance
+    ),
     real_parameter!(
         5,
         "x0",
