@@ -20,3 +20,7 @@ for pair in fmu_plant:pack_plant fmu_controller:pack_controller; do
   cargo run --quiet --release -p "${id//_/-}" --example "$example" -- "$so" "target/fmu/${id}.fmu"
   echo "packed target/fmu/${id}.fmu"
 done
+# The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master).
+cargo run --quiet --release -p model-description --example pack_ssp -- \
+  modelDescription/SystemStructure.ssd target/fmu/crane.ssp target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu
+echo "packed target/fmu/crane.ssp"

@@ -34,8 +34,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "benches build"
 cargo bench --workspace --no-run
 
-step "package the FMUs"
+step "package the FMUs, write the reference runner's results"
 scripts/package.sh
+cargo run --quiet --release -p crane --bin reference -- target/reference
 
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

@@ -406,6 +406,45 @@ pub fn cli<M: Model>() {
     }
 }
 
+/// Writes a zip of `entries` (name, bytes) in the given order, with the zip epoch
+/// (1980-01-01) as every timestamp: the same entries give the same bytes.
+fn write_zip(entries: &[(&str, &[u8])], out: &Path) -> Result<(), String> {
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        zip.start_file(*name, options).map_err(|e| e.to_string())?;
+        zip.write_all(bytes).map_err(|e| e.to_string())?;
+    }
+    let bytes = zip.finish().map_err(|e| e.to_string())?.into_inner();
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, bytes).map_err(|e| format!("cannot write {}: {e}", out.display()))
+}
+
+/// Packs the SSP `out`: `SystemStructure.ssd` and the FMUs under `resources/`.
+pub fn pack_ssp(ssd: &Path, fmus: &[&Path], out: &Path) -> Result<(), String> {
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    let ssd = read(ssd)?;
+    let fmus: Vec<(String, Vec<u8>)> = fmus
+        .iter()
+        .map(|p| {
+            let name = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .ok_or("bad FMU file name")?;
+            Ok((format!("resources/{name}"), read(p)?))
+        })
+        .collect::<Result<_, String>>()?;
+    let mut entries: Vec<(&str, &[u8])> = vec![("SystemStructure.ssd", &ssd)];
+    entries.extend(fmus.iter().map(|(n, b)| (n.as_str(), b.as_slice())));
+    write_zip(&entries, out)
+}
+
 /// Packs `library` (the built shared library of `M`) into the `.fmu` at `out`.
 /// Entries are stored in a fixed order with the zip epoch (1980-01-01) as timestamp,
 /// so packing the same library twice gives the same bytes.
@@ -415,25 +454,11 @@ pub fn pack<M: Model>(library: &Path, out: &Path) -> Result<(), String> {
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     let html = documentation::<M>();
     let id = M::INFO.model_identifier;
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), &so),
-        ("documentation/index.html".into(), html.as_bytes()),
+    let binary = format!("binaries/linux64/{id}.so");
+    let entries: [(&str, &[u8]); 3] = [
+        ("modelDescription.xml", xml.as_bytes()),
+        (&binary, &so),
+        ("documentation/index.html", html.as_bytes()),
     ];
-    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| e.to_string())?;
-        zip.write_all(bytes).map_err(|e| e.to_string())?;
-    }
-    let bytes = zip.finish().map_err(|e| e.to_string())?.into_inner();
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    }
-    std::fs::write(out, bytes).map_err(|e| format!("cannot write {}: {e}", out.display()))
+    write_zip(&entries, out)
 }

@@ -1,0 +1,130 @@
+"""A Gauss–Seidel co-simulation master for the two crane FMUs, on fmpy's FMU2Slave.
+
+At each communication point t_k = k·h: read the plant's outputs, hand them to the
+controller, step the controller (it samples them and computes F_k), hand F_k to the
+plant and step the plant over [t_k, t_k + h]. That is the coupling of the Rust
+reference runner's `Coupling::GaussSeidel`. Load cases change only plant parameters.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+import shutil
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DIR = ROOT / "target" / "fmu"
+H = 1e-3
+STEPS = 20_000
+P_D = 3.0
+
+# Plant parameters of the paper's load cases (§6): only the plant changes.
+CASES = {
+    "nominal": {"m": 8.0, "L": 1.2, "disturbance": 1},
+    "light-short": {"m": 2.0, "L": 0.8, "disturbance": 1},
+    "heavy-long": {"m": 20.0, "L": 1.8, "disturbance": 1},
+    "disturbed": {"m": 8.0, "L": 1.2, "disturbance": 2},
+}
+# Controller parameters of each method: the law, and the trajectory preset.
+METHODS = {
+    "proposed_eps0.1": {"law": 1, "epsilon": 0.1},
+    "proposed_eps4": {"law": 1, "epsilon": 4.0},
+    "wu": {"law": 2},
+    "lei": {"law": 3},
+}
+SIGNALS = ["x", "v", "theta", "omega", "F_applied"]
+
+
+@dataclass
+class Slave:
+    """An instantiated FMU with its variables by name."""
+
+    fmu: FMU2Slave
+    variables: dict
+    unzipdir: str
+
+    @classmethod
+    def load(cls, model_identifier, instance_name):
+        path = str(FMU_DIR / f"{model_identifier}.fmu")
+        md = read_model_description(path)
+        unzipdir = extract(path)
+        fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        fmu.instantiate()
+        return cls(fmu, {v.name: v for v in md.modelVariables}, unzipdir)
+
+    def vr(self, names):
+        return [self.variables[n].valueReference for n in names]
+
+    def set_parameters(self, values):
+        for name, value in values.items():
+            variable = self.variables[name]
+            if variable.type in ("Integer", "Enumeration"):
+                self.fmu.setInteger([variable.valueReference], [int(value)])
+            else:
+                self.fmu.setReal([variable.valueReference], [float(value)])
+
+    def free(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+def run_gauss_seidel(case, method, steps=STEPS, h=H):
+    """Runs `case` with `method`; returns a structured array with one row per t_k,
+    k = 0 … steps (the controller's F and x_ref at t_steps are NaN: never computed)."""
+    plant = Slave.load("fmu_plant", "plant")
+    controller = Slave.load("fmu_controller", "controller")
+    try:
+        plant.set_parameters(CASES[case])
+        controller.set_parameters(METHODS[method])
+        for s in (plant, controller):
+            s.fmu.setupExperiment(startTime=0.0, stopTime=steps * h)
+            s.fmu.enterInitializationMode()
+            s.fmu.exitInitializationMode()
+        y_out, u_in = plant.vr(SIGNALS), controller.vr(SIGNALS)
+        force_out, force_in = controller.vr(["F", "x_ref"]), plant.vr(["F"])
+        rows = np.full((steps + 1, 8), np.nan)
+        for k in range(steps):
+            t = k * h
+            y = plant.fmu.getReal(y_out)
+            controller.fmu.setReal(u_in, y)
+            controller.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            force, x_ref = controller.fmu.getReal(force_out)
+            plant.fmu.setReal(force_in, [force])
+            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            rows[k] = [t, *y, force, x_ref]
+        rows[steps, :6] = [steps * h, *plant.fmu.getReal(y_out)]
+    finally:
+        plant.free()
+        controller.free()
+    names = ["t", *SIGNALS, "F", "x_ref"]
+    return np.rec.fromarrays(rows.T, names=names)
+
+
+def metrics(t, x, theta, band, p_d=P_D):
+    """t_s, M_p, θ_max, E_ss as defined in SPEC §4 (and crane::metrics)."""
+    outside = np.nonzero(np.abs(x - p_d) > band * abs(p_d))[0]
+    if outside.size == 0:
+        t_s = t[0]
+    elif outside[-1] + 1 < len(t):
+        t_s = t[outside[-1] + 1]
+    else:
+        t_s = None
+    return {
+        "t_s": t_s,
+        "M_p": max(0.0, (np.max(x) - p_d) / p_d) * 100.0,
+        "theta_max": np.degrees(np.max(np.abs(theta))),
+        "E_ss": abs(x[-1] - p_d),
+    }
+
+
+def band(case):
+    """Settling band: 2 % in Table 1, 5 % in Table 2 (disturbed)."""
+    return 0.05 if case == "disturbed" else 0.02
