@@ -769,6 +769,56 @@ fn force_pairing(out: &mut String) {
     }
 }
 
+fn chattering(out: &mut String) {
+    let _ = writeln!(
+        out,
+        "\n### J. The proposed controller's force alternates from one sample to the next\n\n\
+         Not a gap with a published number (the paper shows no force plot we could read), \
+         but a property every user of the FMU will see: at rest, `F` flips sign every step \
+         (a period-2 cycle at 500 Hz) with zero mean. The switching term `Λ η sgn(s)` \
+         feeds the time-delay estimate, which with `Λ > M_act` returns it with the opposite \
+         sign (`1 − Λ/M_act < 0`). Measured over 15–20 s, ϵ = 4, Gauss–Seidel:\n\n\
+         | case | η | min F (N) | max F (N) | mean F (N) | range of x over 15–20 s (µm) |\n|---|---|---|---|---|---|"
+    );
+    for case in [Case::Nominal, Case::HeavyLong, Case::Disturbed] {
+        for eta in [2.0, 0.0] {
+            let params = TdeSmcParams {
+                eta,
+                trajectory: TrajectoryParams {
+                    epsilon: TrajectoryParams::EPSILON_REPRODUCED,
+                    ..TrajectoryParams::PAPER
+                },
+                ..TdeSmcParams::PAPER
+            };
+            let o = run_law(case, Law::TdeSmc(TdeSmc::new(params).unwrap())).unwrap();
+            let tail = &o.trace.control[15_000..];
+            let forces = tail.iter().map(|c| c.force);
+            let (lo, hi) = forces
+                .clone()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+                    (a.min(f), b.max(f))
+                });
+            let mean = forces.sum::<f64>() / tail.len() as f64;
+            let xs = o.trace.plant[15_000..].iter().map(|y| y.state.x);
+            let (x_lo, x_hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+            let _ = writeln!(
+                out,
+                "| {} | {eta} | {lo:.1} | {hi:.1} | {mean:.2} | {:.2} |",
+                case.name(),
+                (x_hi - x_lo) * 1e6
+            );
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\nThe cart's position is the same with and without it (the last column), but an \
+         actuator would see a ±140 N square wave. Setting η = 0 removes it here (no switching to amplify) at the price of \
+         the robustness margin the paper's Theorem 1 asks of η; `limit_force` bounds it."
+    );
+}
+
 fn report() -> String {
     let mut out = String::new();
     let _ = writeln!(
@@ -797,6 +847,7 @@ fn report() -> String {
     epsilon_scan(&mut out);
     lambda_scan(&mut out);
     force_pairing(&mut out);
+    chattering(&mut out);
     out
 }
 
