@@ -31,6 +31,22 @@ def cell(value, digits):
     return "N/A" if value is None else f"{value:.{digits}f}"
 
 
+def format_table(results):
+    """The side-by-side table of `results[(case, method)]` (metrics dicts) and the paper."""
+    lines = [
+        "| case | method | t_s (s) | paper | M_p (%) | paper | θ_max (°) | paper | E_ss (m) | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for (case, method), ours in results.items():
+        paper = reference.published(case, method)
+        cells = []
+        for name, digits in zip(COLUMNS, (2, 2, 2, 3)):
+            published = "–" if paper[name] is None and name != "t_s" else cell(paper[name], digits)
+            cells += [cell(ours[name], digits), published]
+        lines.append(f"| {case} | {LABELS[method]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(out):
     out.mkdir(parents=True, exist_ok=True)
     runs = {}
@@ -44,18 +60,7 @@ def main(out):
                    delimiter=",", header=header, comments="", fmt="%.17g")
         print(f"[{i:2}/{total}] {case:12} {LABELS[method]:34} {time.perf_counter() - start:5.2f} s", flush=True)
 
-    lines = [
-        "| case | method | t_s (s) | paper | M_p (%) | paper | θ_max (°) | paper | E_ss (m) | paper |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for (case, method), r in runs.items():
-        ours = metrics(r["t"], r["x"], r["theta"], band(case))
-        paper = reference.published(case, method)
-        cells = []
-        for name, digits in zip(COLUMNS, (2, 2, 2, 3)):
-            cells += [cell(ours[name], digits), "–" if paper[name] is None and name != "t_s" else cell(paper[name], digits)]
-        lines.append(f"| {case} | {LABELS[method]} | " + " | ".join(cells) + " |")
-    table = "\n".join(lines)
+    table = format_table({k: metrics(r["t"], r["x"], r["theta"], band(k[0])) for k, r in runs.items()})
     (out / "table.md").write_text(
         "# Load cases through fmpy (Gauss–Seidel master), next to the paper\n\n"
         "Settling band 2 % (5 % disturbed). Gaps are explained in docs/reproduction.md.\n\n" + table + "\n"
