@@ -101,6 +101,15 @@ fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
+/// The `start` attribute of `v`, read from the model's defaults (`None`: it has none).
+fn start<M>(v: &Variable<M>, defaults: &M) -> Option<String> {
+    v.has_start().then(|| match (v.get)(defaults) {
+        Value::Real(r) => real(r),
+        Value::Integer(i) => i.to_string(),
+        Value::Boolean(b) => b.to_string(),
+    })
+}
+
 struct Xml {
     w: Writer<Vec<u8>>,
 }
@@ -284,11 +293,7 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
             attributes.push(("initial", initial(i)));
         }
         x.open("ScalarVariable", &attributes)?;
-        let start = v.has_start().then(|| match (v.get)(&defaults) {
-            Value::Real(r) => real(r),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
-        });
+        let start = start(v, &defaults);
         let mut typed: Vec<(&str, String)> = Vec::new();
         let element = match v.ty {
             Type::Real { unit, min, max } => {
@@ -354,15 +359,7 @@ pub fn documentation<M: Model>() -> String {
     };
     let mut rows = String::new();
     for v in M::variables() {
-        let start = if v.has_start() {
-            match (v.get)(&defaults) {
-                Value::Real(r) => real(r),
-                Value::Integer(i) => i.to_string(),
-                Value::Boolean(b) => b.to_string(),
-            }
-        } else {
-            String::new()
-        };
+        let start = start(v, &defaults).unwrap_or_default();
         let unit = unit_of(v).unwrap_or("");
         rows.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
