@@ -284,7 +284,8 @@ pub unsafe fn instantiate<M: Model>(
             logger,
             environment: functions.component_environment,
             logging_on: logging_on != 0,
-            categories: [true; crate::LOG_CATEGORIES.len()],
+            // `logCalls` floods a host's log: only `fmi2SetDebugLogging` turns it on.
+            categories: [true, true, false],
         });
         // SAFETY: the host passes NUL-terminated strings or NULL (refused).
         let checked = unsafe { string(instance_name, "instanceName") }.and_then(|name| {

@@ -52,7 +52,10 @@ pub const LOG_CATEGORIES: [(&str, &str); 3] = [
         "Errors: refused calls and values, failed steps (always logged)",
     ),
     ("logStatusWarning", "Warnings"),
-    ("logCalls", "Every FMI call by name (debug)"),
+    (
+        "logCalls",
+        "Every FMI call by name (debug; on only when fmi2SetDebugLogging enables it)",
+    ),
 ];
 
 /// The GUID of model `M`, as compiled into its library and written into its XML.
