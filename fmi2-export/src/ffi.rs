@@ -583,7 +583,7 @@ pub unsafe fn do_step<M: Model>(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real) -> F
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::GetFmuState, "fmi2GetFMUstate", |comp| {
+        guard::<M>(c, Call::FmuState, "fmi2GetFMUstate", |comp| {
             if state.is_null() {
                 return Err("FMUstate is NULL".into());
             }

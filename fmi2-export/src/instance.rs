@@ -47,9 +47,8 @@ pub enum Call {
     Get,
     /// `fmi2Set{Real,Integer,Boolean,String}` (the per-variable rules are checked on top).
     Set,
-    /// `fmi2GetFMUstate`.
-    GetFmuState,
-    /// `fmi2SetFMUstate`, `fmi2FreeFMUstate`, and the serialisation calls.
+    /// `fmi2GetFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`, and the serialisation
+    /// calls: allowed in every state this FMU enters.
     FmuState,
     /// `fmi2GetDirectionalDerivative`.
     GetDirectionalDerivative,
@@ -76,7 +75,7 @@ impl Call {
             Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
             Call::ExitInitializationMode => state == InitializationMode,
             Call::Terminate | Call::DoStep => state == StepComplete,
-            Call::Get | Call::GetFmuState | Call::GetDirectionalDerivative => state != Instantiated,
+            Call::Get | Call::GetDirectionalDerivative => state != Instantiated,
             Call::Set | Call::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
             }
@@ -251,4 +250,48 @@ fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {
             | (Type::Enumeration { .. }, Value::Integer(_))
             | (Type::Boolean, Value::Boolean(_))
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The standard's table (FMI 2.0.5, section 4.2.4) restricted to the states this FMU
+    /// enters, in the order instantiated, initialization mode, step complete,
+    /// terminated, error ("x" and the numbered conditions count as allowed).
+    const TABLE: [(Call, [bool; 5]); 17] = [
+        (Call::SetDebugLogging, [true, true, true, true, true]),
+        (Call::FreeInstance, [true, true, true, true, true]),
+        (Call::SetupExperiment, [true, false, false, false, false]),
+        (Call::EnterInitializationMode, [true, false, false, false, false]),
+        (Call::ExitInitializationMode, [false, true, false, false, false]),
+        (Call::Terminate, [false, false, true, false, false]),
+        (Call::Reset, [true, true, true, true, true]),
+        (Call::Get, [false, true, true, true, true]),
+        (Call::Set, [true, true, true, false, false]),
+        (Call::FmuState, [true, true, true, true, true]),
+        (Call::GetDirectionalDerivative, [false, true, true, true, true]),
+        (Call::SetRealInputDerivatives, [true, true, true, false, false]),
+        (Call::GetRealOutputDerivatives, [false, false, true, true, true]),
+        (Call::DoStep, [false, false, true, false, false]),
+        (Call::CancelStep, [false, false, false, false, false]),
+        (Call::GetStatus, [false, false, true, true, false]),
+        (Call::ModelExchange, [false, false, false, false, false]),
+    ];
+
+    #[test]
+    fn allowed_calls_follow_the_standard_table() {
+        let states = [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+        ];
+        for (call, row) in TABLE {
+            for (state, allowed) in states.into_iter().zip(row) {
+                assert_eq!(call.allowed_in(state), allowed, "{call:?} in {state:?}");
+            }
+        }
+    }
 }
