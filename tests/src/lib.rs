@@ -105,6 +105,15 @@ fn configure(
     Ok(())
 }
 
+/// A closed loop through the FMUs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// One sample per communication point `t_0 … t_{N−1}`.
+    pub samples: Vec<Sample>,
+    /// `x, v, theta, omega, F_applied` of the plant at `t_N`.
+    pub end: [f64; 5],
+}
+
 /// Runs `case` with `method` for `steps` steps of `h` through the two FMUs.
 pub fn closed_loop(
     case: Case,
@@ -112,7 +121,7 @@ pub fn closed_loop(
     coupling: Coupling,
     h: f64,
     steps: usize,
-) -> Result<Vec<Sample>, String> {
+) -> Result<Run, String> {
     let (plant_fmu, controller_fmu) = (import("fmu_plant"), import("fmu_controller"));
     let mut plant = check(
         "instantiate plant",
@@ -167,13 +176,12 @@ pub fn closed_loop(
                 )?;
             }
         }
-        let mut f = [0.0];
-        check("controller output", controller.get_real(&force_out, &mut f))?;
         samples.push(Sample {
             t,
             plant: y,
-            force: f[0],
+            force: force[0],
         });
     }
-    Ok(samples)
+    check("plant outputs", plant.get_real(&y_out, &mut y))?;
+    Ok(Run { samples, end: y })
 }

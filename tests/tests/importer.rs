@@ -11,7 +11,20 @@ fn max_difference(case: Case, method: Method, coupling: Coupling, steps: usize) 
     let mut plant = crane::plant::Plant::new(case.plant()).unwrap();
     let mut controller = method.controller();
     let core = crane::runner::run(&mut plant, &mut controller, coupling, H, steps).unwrap();
-    fmu.iter()
+    let end = &core.plant[steps];
+    let end_diff = fmu
+        .end
+        .iter()
+        .zip([
+            end.state.x,
+            end.state.v,
+            end.state.theta,
+            end.state.omega,
+            end.f_applied,
+        ])
+        .fold(0.0_f64, |d, (a, b)| d.max((a - b).abs()));
+    fmu.samples
+        .iter()
         .enumerate()
         .map(|(k, s)| {
             let y = &core.plant[k];
@@ -29,7 +42,7 @@ fn max_difference(case: Case, method: Method, coupling: Coupling, steps: usize) 
                 .fold(0.0_f64, |d, (a, b)| d.max((a - b).abs()));
             plant_diff.max((s.force - core.control[k].force).abs())
         })
-        .fold(0.0, f64::max)
+        .fold(end_diff, f64::max)
 }
 
 #[test]
