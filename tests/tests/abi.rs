@@ -549,3 +549,97 @@ fn debug_logging_honours_the_categories_and_errors_always_log() {
     assert_eq!(calls("log-calls"), 1);
     assert!(Common::set_debug_logging(&mut traced, true, &["noSuchCategory"]).is_err());
 }
+
+#[test]
+fn null_arguments_are_errors_never_crashes() {
+    capture_logs();
+    let fmu = import("fmu_plant");
+    let lib = fmu.binding("fmu_plant").unwrap();
+    let callbacks = fmi::fmi2::CallbackFunctions::default();
+    let guid = std::ffi::CString::new(fmu.model_description().guid.clone()).unwrap();
+    let error = binding::fmi2Status_fmi2Error;
+    // SAFETY: every pointer passed is null or valid for the call; the FMU must refuse
+    // the null ones without dereferencing them.
+    unsafe {
+        let callbacks_ptr = &callbacks as *const _ as _;
+        let no_logger = fmi::fmi2::CallbackFunctions {
+            logger: None,
+            ..callbacks
+        };
+        let name = c"null-args".as_ptr();
+        let instantiate = |name, guid, functions| {
+            lib.fmi2Instantiate(
+                name,
+                binding::fmi2Type_fmi2CoSimulation,
+                guid,
+                c"".as_ptr(),
+                functions,
+                0,
+                1,
+            )
+        };
+        assert!(
+            instantiate(std::ptr::null(), guid.as_ptr(), callbacks_ptr).is_null(),
+            "null instance name"
+        );
+        assert!(
+            instantiate(name, std::ptr::null(), callbacks_ptr).is_null(),
+            "null GUID"
+        );
+        assert!(
+            instantiate(name, guid.as_ptr(), std::ptr::null()).is_null(),
+            "null callbacks"
+        );
+        assert!(
+            instantiate(name, guid.as_ptr(), &no_logger as *const _ as _).is_null(),
+            "null logger"
+        );
+
+        // A null component is refused by every call on an instance.
+        let null = std::ptr::null_mut();
+        assert_eq!(lib.fmi2DoStep(null, 0.0, 1e-3, 1), error);
+        assert_eq!(lib.fmi2SetupExperiment(null, 0, 0.0, 0.0, 0, 0.0), error);
+        let mut x = 0.0;
+        assert_eq!(lib.fmi2GetReal(null, &0, 1, &mut x), error);
+        lib.fmi2FreeInstance(null);
+
+        let c = instantiate(name, guid.as_ptr(), callbacks_ptr);
+        assert!(!c.is_null());
+        // Null arrays with nvr > 0 are errors; with nvr = 0 they are fine.
+        assert_eq!(
+            lib.fmi2SetReal(c, std::ptr::null(), 0, std::ptr::null()),
+            binding::fmi2Status_fmi2OK
+        );
+        assert_eq!(lib.fmi2SetReal(c, std::ptr::null(), 1, &1.0), error);
+        lib.fmi2Reset(c);
+        assert_eq!(lib.fmi2SetReal(c, &0, 1, std::ptr::null()), error);
+        lib.fmi2Reset(c);
+        assert_eq!(lib.fmi2GetFMUstate(c, std::ptr::null_mut()), error);
+        lib.fmi2Reset(c);
+        assert_eq!(lib.fmi2SetFMUstate(c, std::ptr::null_mut()), error);
+        lib.fmi2Reset(c);
+        let mut size = 0usize;
+        assert_eq!(
+            lib.fmi2SerializedFMUstateSize(c, std::ptr::null_mut(), &mut size),
+            error
+        );
+        lib.fmi2Reset(c);
+        let mut state = std::ptr::null_mut();
+        assert_eq!(
+            lib.fmi2DeSerializeFMUstate(c, std::ptr::null(), 16, &mut state),
+            error
+        );
+        lib.fmi2Reset(c);
+        assert_eq!(
+            lib.fmi2FreeFMUstate(c, std::ptr::null_mut()),
+            binding::fmi2Status_fmi2OK,
+            "freeing NULL is a no-op"
+        );
+        lib.fmi2FreeInstance(c);
+    }
+    assert!(
+        logged("null-args").iter().any(|m| m.contains("is NULL")),
+        "{:?}",
+        logged("null-args")
+    );
+}
