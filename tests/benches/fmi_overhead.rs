@@ -1,0 +1,80 @@
+//! The cost of one `fmi2DoStep` through the C ABI of the packaged FMUs (loaded with the
+//! `fmi` importer) against the same step called directly in Rust, side by side in one
+//! run: the controller (TDE-SMC, ϵ = 4) and the plant (1 ms, 10 RK4 sub-steps).
+//!
+//! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi_overhead`
+
+use crane::control::{Controller, Measurement};
+use crane::paper::{Case, Method};
+use crane::plant::Plant;
+use crane_fmu_tests::{import, vr};
+use criterion::{Criterion, criterion_group, criterion_main};
+use fmi::fmi2::instance::{CoSimulation, Common};
+use std::hint::black_box;
+
+const H: f64 = 1e-3;
+
+fn overhead(c: &mut Criterion) {
+    let mut group = c.benchmark_group("doStep");
+    let y = Measurement {
+        x: 0.5,
+        v: 0.3,
+        theta: 0.02,
+        omega: -0.05,
+        f_applied: 12.0,
+    };
+
+    let controller_fmu = import("fmu_controller");
+    let mut controller = controller_fmu
+        .instantiate_cs("bench-controller", false, false)
+        .unwrap();
+    controller
+        .set_real(&[vr(&controller_fmu, "epsilon")], &[4.0])
+        .unwrap();
+    controller.setup_experiment(None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut controller).unwrap();
+    Common::exit_initialization_mode(&mut controller).unwrap();
+    let inputs = ["x", "v", "theta", "omega", "F_applied"].map(|n| vr(&controller_fmu, n));
+    controller
+        .set_real(&inputs, &[y.x, y.v, y.theta, y.omega, y.f_applied])
+        .unwrap();
+    let mut k = 0u64;
+    group.bench_function("controller via FMI", |b| {
+        b.iter(|| {
+            controller.do_step(k as f64 * H, H, true).unwrap();
+            k += 1;
+        })
+    });
+    let mut direct = Method::ProposedReproduced.controller();
+    let mut j = 0u64;
+    group.bench_function("controller direct", |b| {
+        b.iter(|| {
+            black_box(direct.sample(j as f64 * H, black_box(&y)).unwrap());
+            j += 1;
+        })
+    });
+
+    let plant_fmu = import("fmu_plant");
+    let mut plant = plant_fmu
+        .instantiate_cs("bench-plant", false, false)
+        .unwrap();
+    plant.setup_experiment(None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut plant).unwrap();
+    Common::exit_initialization_mode(&mut plant).unwrap();
+    plant.set_real(&[vr(&plant_fmu, "F")], &[5.0]).unwrap();
+    let mut k = 0u64;
+    group.bench_function("plant via FMI", |b| {
+        b.iter(|| {
+            plant.do_step(k as f64 * H, H, true).unwrap();
+            k += 1;
+        })
+    });
+    let mut direct = Plant::new(Case::Nominal.plant()).unwrap();
+    group.bench_function("plant direct", |b| {
+        b.iter(|| direct.step(black_box(5.0), H).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, overhead);
+criterion_main!(benches);
