@@ -167,15 +167,11 @@ fn peak_cart_acceleration(o: &Outcome) -> f64 {
     )
 }
 
-fn proposed_with(epsilon: f64, lambda: f64) -> Law {
-    let params = TdeSmcParams {
-        lambda,
-        trajectory: TrajectoryParams {
-            epsilon,
-            ..TrajectoryParams::PAPER
-        },
-        ..TdeSmcParams::PAPER
-    };
+/// The paper's TDE-SMC with ϵ = 4 (the reproducing preset), after `edit`.
+fn proposed(edit: impl FnOnce(&mut TdeSmcParams)) -> Law {
+    let mut params = TdeSmcParams::PAPER;
+    params.trajectory.epsilon = TrajectoryParams::EPSILON_REPRODUCED;
+    edit(&mut params);
     Law::TdeSmc(TdeSmc::new(params).unwrap())
 }
 
@@ -237,15 +233,7 @@ fn explain_swing_bound(out: &mut String, runs: &[(Case, Method, Outcome)]) {
          | k_a (m/s²) | max ẍ_r (m/s²) | atan(max ẍ_r / g) (°) | θ_max (°) | t_s (s) |\n|---|---|---|---|---|"
     );
     for k_a in [0.8, 0.6, 0.5, 0.45, 0.4] {
-        let params = TdeSmcParams {
-            trajectory: TrajectoryParams {
-                k_a,
-                epsilon: TrajectoryParams::EPSILON_REPRODUCED,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        };
-        let m = run_law(Case::Nominal, Law::TdeSmc(TdeSmc::new(params).unwrap()))
+        let m = run_law(Case::Nominal, proposed(|p| p.trajectory.k_a = k_a))
             .unwrap()
             .metrics;
         let a = reference_peak_acceleration(k_a);
@@ -660,7 +648,11 @@ fn epsilon_scan(out: &mut String) {
         .x;
         let runs: Vec<Metrics> = [Case::Nominal, Case::LightShort, Case::HeavyLong]
             .iter()
-            .map(|&c| run_law(c, proposed_with(epsilon, 35.0)).unwrap().metrics)
+            .map(|&c| {
+                run_law(c, proposed(|p| p.trajectory.epsilon = epsilon))
+                    .unwrap()
+                    .metrics
+            })
             .collect();
         let _ = writeln!(
             out,
@@ -692,7 +684,7 @@ fn lambda_scan(out: &mut String) {
     for lambda in [1.0, 5.0, 12.0, 24.0, 35.0, 44.0, 46.0, 47.0, 48.0, 60.0] {
         let mut cells = Vec::new();
         for coupling in Coupling::ALL {
-            match paper::simulate_with(Case::Nominal, proposed_with(4.0, lambda), coupling) {
+            match paper::simulate_with(Case::Nominal, proposed(|p| p.lambda = lambda), coupling) {
                 Ok(o) => {
                     let runaway = o.trace.control.iter().position(|c| c.force.abs() > 1e4);
                     match runaway {
@@ -737,19 +729,8 @@ fn force_pairing(out: &mut String) {
     );
     for case in [Case::Nominal, Case::LightShort, Case::HeavyLong] {
         let own = {
-            let params = TdeSmcParams {
-                force_source: ForceSource::OwnOutput,
-                trajectory: TrajectoryParams {
-                    epsilon: TrajectoryParams::EPSILON_REPRODUCED,
-                    ..TrajectoryParams::PAPER
-                },
-                ..TdeSmcParams::PAPER
-            };
-            let control = match paper::simulate_with(
-                case,
-                Law::TdeSmc(TdeSmc::new(params).unwrap()),
-                Coupling::Jacobi,
-            ) {
+            let own_output = proposed(|p| p.force_source = ForceSource::OwnOutput);
+            let control = match paper::simulate_with(case, own_output, Coupling::Jacobi) {
                 Ok(o) => o.trace.control,
                 Err(f) => f.trace.control,
             };
@@ -782,15 +763,7 @@ fn chattering(out: &mut String) {
     );
     for case in [Case::Nominal, Case::HeavyLong, Case::Disturbed] {
         for eta in [2.0, 0.0] {
-            let params = TdeSmcParams {
-                eta,
-                trajectory: TrajectoryParams {
-                    epsilon: TrajectoryParams::EPSILON_REPRODUCED,
-                    ..TrajectoryParams::PAPER
-                },
-                ..TdeSmcParams::PAPER
-            };
-            let o = run_law(case, Law::TdeSmc(TdeSmc::new(params).unwrap())).unwrap();
+            let o = run_law(case, proposed(|p| p.eta = eta)).unwrap();
             let tail = &o.trace.control[15_000..];
             let forces = tail.iter().map(|c| c.force);
             let (lo, hi) = forces
