@@ -9,6 +9,14 @@
 //! into the host, and `Result` → status. A call that returns `fmi2Error` leaves the
 //! instance in the `error` state, where only what the standard allows still works.
 //! Messages go only to the host's logger, always with the format `"%s"`.
+//!
+//! Pointers the host hands back are checked before they are read where a host bug is
+//! common: `fmi2FreeInstance` looks the component up in the registry of live ones
+//! ([`LIVE`]), so a second free is ignored as the standard ignores a NULL one; every
+//! `fmi2FMUstate` is looked up in the list its instance keeps, so a freed state or one
+//! of another instance is refused, and `fmi2FreeInstance` frees the states the host
+//! did not ("frees all the allocated memory", FMI 2.0.5 §2.1.5). Other calls on a freed
+//! component are undefined by the standard; the identity check catches the common case.
 
 use crate::Model;
 use crate::instance::{Call, Instance, Snapshot, State};
@@ -87,6 +95,16 @@ pub struct Fmi2CallbackFunctions {
 /// Marks a live component of this layer; cleared on free.
 const MAGIC: u64 = 0x6372_616e_652d_666d; // "crane-fm"
 
+/// The addresses of the live components of this library: the only global, touched by
+/// `fmi2Instantiate` and `fmi2FreeInstance` only (never on the stepping path).
+static LIVE: std::sync::Mutex<Vec<usize>> = std::sync::Mutex::new(Vec::new());
+
+fn live() -> std::sync::MutexGuard<'static, Vec<usize>> {
+    // The list stays consistent even if a holder panicked: each push/remove is atomic.
+    LIVE.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 /// What an `fmi2Component` points to.
 struct Component<M> {
     magic: u64,
@@ -97,12 +115,49 @@ struct Component<M> {
     environment: Fmi2ComponentEnvironment,
     logging_on: bool,
     categories: [bool; crate::LOG_CATEGORIES.len()],
+    /// The FMU states made by this instance and not yet freed (what `fmi2FMUstate`
+    /// points to: a boxed [`Snapshot`]).
+    states: Vec<*mut Snapshot<M>>,
 }
 
-/// What an `fmi2FMUstate` points to.
-struct StateBox<M> {
-    magic: u64,
-    snapshot: Snapshot<M>,
+impl<M> Component<M> {
+    /// The snapshot behind `state`, if it is a live state of this instance.
+    fn state(&mut self, state: Fmi2FmuState) -> Result<&mut Snapshot<M>, String> {
+        if state.is_null() {
+            return Err("FMUstate is NULL".into());
+        }
+        let state = state.cast::<Snapshot<M>>();
+        if !self.states.contains(&state) {
+            return Err(
+                "FMUstate is not a live state of this instance (freed, or made by another)".into(),
+            );
+        }
+        // SAFETY: every pointer in `states` came from `Box::into_raw` in `store` and is
+        // removed from the list before it is freed.
+        Ok(unsafe { &mut *state })
+    }
+
+    /// Stores `snapshot` in `*slot`: a new state when it is NULL, else the live state
+    /// it holds (reused, as `fmi2GetFMUstate` allows).
+    fn store(&mut self, slot: &mut Fmi2FmuState, snapshot: Snapshot<M>) -> Result<(), String> {
+        if slot.is_null() {
+            let state = Box::into_raw(Box::new(snapshot));
+            self.states.push(state);
+            *slot = state.cast();
+        } else {
+            *self.state(*slot)? = snapshot;
+        }
+        Ok(())
+    }
+}
+
+impl<M> Drop for Component<M> {
+    fn drop(&mut self) {
+        for state in self.states.drain(..) {
+            // SAFETY: as in `state`: a live box of this instance, freed exactly once here.
+            drop(unsafe { Box::from_raw(state) });
+        }
+    }
 }
 
 const ERROR_CATEGORY: usize = 0;
@@ -286,6 +341,7 @@ pub unsafe fn instantiate<M: Model>(
             logging_on: logging_on != 0,
             // `logCalls` floods a host's log: only `fmi2SetDebugLogging` turns it on.
             categories: [true, true, false],
+            states: Vec::new(),
         });
         // SAFETY: the host passes NUL-terminated strings or NULL (refused).
         let checked = unsafe { string(instance_name, "instanceName") }.and_then(|name| {
@@ -309,7 +365,11 @@ pub unsafe fn instantiate<M: Model>(
             Ok(())
         });
         match checked {
-            Ok(()) => Box::into_raw(comp).cast::<c_void>(),
+            Ok(()) => {
+                let c = Box::into_raw(comp);
+                live().push(c as usize);
+                c.cast::<c_void>()
+            }
             Err(message) => {
                 comp.log(
                     FMI2_ERROR,
@@ -323,21 +383,25 @@ pub unsafe fn instantiate<M: Model>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi2FreeInstance`.
+/// `fmi2FreeInstance`: frees the component and the FMU states it still holds. NULL,
+/// an already freed component or a foreign pointer is ignored (not dereferenced).
 ///
 /// # Safety
-/// `c` is null or a live component of model `M`.
+/// `c` is null or a pointer the host got from `fmi2Instantiate` of this library.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
-    // SAFETY: forwarded contract.
-    let status = unsafe { guard::<M>(c, Call::FreeInstance, "fmi2FreeInstance", |_| Ok(FMI2_OK)) };
-    if status == FMI2_OK {
-        // SAFETY: the guard checked that `c` is a live `Component<M>` made by
-        // `Box::into_raw`; clearing the magic first makes a second free a no-op in the
-        // common case, and the box is dropped exactly once here.
-        unsafe {
-            (*c.cast::<Component<M>>()).magic = 0;
-            drop(Box::from_raw(c.cast::<Component<M>>()));
-        }
+    {
+        let mut live = live();
+        let Some(i) = live.iter().position(|&p| p == c as usize) else {
+            return;
+        };
+        live.swap_remove(i);
+    }
+    // SAFETY: `c` was live, so it is a `Component<M>` made by `Box::into_raw` in
+    // `instantiate`; it left the registry above, so it is dropped exactly once.
+    unsafe {
+        guard::<M>(c, Call::FreeInstance, "fmi2FreeInstance", |_| Ok(FMI2_OK));
+        (*c.cast::<Component<M>>()).magic = 0;
+        drop(Box::from_raw(c.cast::<Component<M>>()));
     }
 }
 
@@ -578,55 +642,28 @@ pub unsafe fn do_step<M: Model>(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real) -> F
 /// `fmi2GetFMUstate`: a copy of the whole simulation state (reusing `*state` if set).
 ///
 /// # Safety
-/// `c` is null or a live component of model `M`; `state` is null or writable and
-/// holds null or a state of this model.
+/// `c` is null or a live component of model `M`; `state` is null or writable.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guard::<M>(c, Call::FmuState, "fmi2GetFMUstate", |comp| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
+            let slot = slice_mut(state, 1, "FMUstate")?;
             let snapshot = comp.instance.sim.clone();
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBox {
-                    magic: MAGIC,
-                    snapshot,
-                }))
-                .cast();
-            } else {
-                state_box::<M>(*state)?.snapshot = snapshot;
-            }
-            Ok(FMI2_OK)
+            comp.store(&mut slot[0], snapshot).map(|()| FMI2_OK)
         })
-    }
-}
-
-/// # Safety
-/// `state` is a state made by [`get_fmu_state`] for model `M` and not freed.
-unsafe fn state_box<'a, M>(state: Fmi2FmuState) -> Result<&'a mut StateBox<M>, String> {
-    // SAFETY: by the caller's contract; the magic rejects a freed one in the common case.
-    let b = unsafe { &mut *state.cast::<StateBox<M>>() };
-    if b.magic == MAGIC {
-        Ok(b)
-    } else {
-        Err("FMUstate is not a live state of this model".into())
     }
 }
 
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// `c` is null or a live component of model `M`; `state` is null or a live state of
-/// this model.
+/// `c` is null or a live component of model `M`.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guard::<M>(c, Call::FmuState, "fmi2SetFMUstate", |comp| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            comp.instance.sim = state_box::<M>(state)?.snapshot.clone();
+            let snapshot = comp.state(state)?.clone();
+            comp.instance.sim = snapshot;
             Ok(FMI2_OK)
         })
     }
@@ -635,18 +672,19 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
 /// `fmi2FreeFMUstate` (`*state` = NULL afterwards; freeing NULL is a no-op).
 ///
 /// # Safety
-/// `c` is null or a live component of model `M`; `state` is null or writable and
-/// holds null or a live state of this model.
+/// `c` is null or a live component of model `M`; `state` is null or writable.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::FmuState, "fmi2FreeFMUstate", |_| {
-            if state.is_null() || (*state).is_null() {
+        guard::<M>(c, Call::FmuState, "fmi2FreeFMUstate", |comp| {
+            let Some(slot) = state.as_mut().filter(|s| !s.is_null()) else {
                 return Ok(FMI2_OK);
-            }
-            state_box::<M>(*state)?.magic = 0;
-            drop(Box::from_raw((*state).cast::<StateBox<M>>()));
-            *state = std::ptr::null_mut();
+            };
+            comp.state(*slot)?;
+            let freed = slot.cast::<Snapshot<M>>();
+            comp.states.retain(|&s| s != freed);
+            drop(Box::from_raw(freed));
+            *slot = std::ptr::null_mut();
             Ok(FMI2_OK)
         })
     }
@@ -664,12 +702,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::FmuState, "fmi2SerializedFMUstateSize", |_| {
+        guard::<M>(c, Call::FmuState, "fmi2SerializedFMUstateSize", |comp| {
             let out = slice_mut(size, 1, "size")?;
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            out[0] = crate::state::serialize(&state_box::<M>(state)?.snapshot).len();
+            out[0] = crate::state::serialize(comp.state(state)?).len();
             Ok(FMI2_OK)
         })
     }
@@ -688,11 +723,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::FmuState, "fmi2SerializeFMUstate", |_| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            let data = crate::state::serialize(&state_box::<M>(state)?.snapshot);
+        guard::<M>(c, Call::FmuState, "fmi2SerializeFMUstate", |comp| {
+            let data = crate::state::serialize(comp.state(state)?);
             if size != data.len() {
                 return Err(format!(
                     "size = {size}, the serialized state has {} bytes",
@@ -720,22 +752,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::FmuState, "fmi2DeSerializeFMUstate", |_| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
+        guard::<M>(c, Call::FmuState, "fmi2DeSerializeFMUstate", |comp| {
+            let slot = slice_mut(state, 1, "FMUstate")?;
             let data = slice(bytes.cast::<u8>(), size, "serializedState")?;
             let snapshot = crate::state::deserialize::<M>(data)?;
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBox {
-                    magic: MAGIC,
-                    snapshot,
-                }))
-                .cast();
-            } else {
-                state_box::<M>(*state)?.snapshot = snapshot;
-            }
-            Ok(FMI2_OK)
+            comp.store(&mut slot[0], snapshot).map(|()| FMI2_OK)
         })
     }
 }

@@ -2,6 +2,7 @@
 //! official headers' bindings, the state machine, the GUID check, value references,
 //! bad values and FMU-state round trips — through the packaged `.fmu` files only.
 
+use crane_fmu_tests::host::{capture_logs, logged};
 use crane_fmu_tests::{import, vr};
 use fmi::fmi2::binding;
 use fmi::fmi2::import::Fmi2Import;
@@ -9,43 +10,6 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
 use fmi2_export::ffi as ours;
 use std::mem::{align_of, offset_of, size_of};
-use std::sync::Mutex;
-
-/// Every message the FMUs logged, as `(instance name, message)`.
-static LOG: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        if record.module_path() == Some("logger") {
-            LOG.lock()
-                .unwrap()
-                .push((record.target().to_string(), record.args().to_string()));
-        }
-    }
-    fn flush(&self) {}
-}
-
-static CAPTURE: Capture = Capture;
-
-fn capture_logs() {
-    let _ = log::set_logger(&CAPTURE);
-    log::set_max_level(log::LevelFilter::Trace);
-}
-
-/// The messages logged by instance `name` so far.
-fn logged(name: &str) -> Vec<String> {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .filter(|(n, _)| n == name)
-        .map(|(_, m)| m.clone())
-        .collect()
-}
 
 fn instance(fmu: &Fmi2Import, name: &str) -> InstanceCS {
     capture_logs();

@@ -1,0 +1,791 @@
+//! Conformance of both FMUs to the Co-Simulation state machine of FMI 2.0.5 (§4.2.4, the
+//! table of allowed calls per state), through the built libraries exactly as a host
+//! calls them: every FMI 2.0 function in every state the FMUs can be in.
+//!
+//! For each (function, state) pair a fresh instance is driven into the state and the
+//! function called with valid arguments. Allowed and supported: the standard's status
+//! (`fmi2OK`; `fmi2Discard` for a status kind the FMU has nothing to report on), no
+//! error logged, no NaN read. Disallowed, or a capability the model description does
+//! not declare: `fmi2Error`, a log line naming the function, and the instance is in
+//! `error` afterwards. The table below is transcribed from the standard, independently
+//! of the implementation's own (`fmi2_export::instance::Call::allowed_in`).
+//!
+//! The states `stepInProgress`, `stepFailed`, `stepCanceled` and `fatal` are not
+//! reachable: `fmi2DoStep` never returns `fmi2Pending` or `fmi2Discard` and no call
+//! returns `fmi2Fatal` (`canRunAsynchronuously = false`; the fuzzer in `fuzz.rs` checks
+//! that no call sequence ever produces those statuses).
+
+use crane_fmu_tests::host::{DISCARD, ERROR, Host, OK, logged};
+use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
+use fmi::traits::FmiImport;
+use std::ffi::CStr;
+use std::ptr::{null, null_mut};
+
+/// The states an instance of these FMUs can be in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum St {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+}
+
+const STATES: [St; 5] = [
+    St::Instantiated,
+    St::InitializationMode,
+    St::StepComplete,
+    St::Terminated,
+    St::Error,
+];
+
+/// FMI 2.0.5 §4.2.4, columns instantiated, Initialization Mode, stepComplete,
+/// terminated, error ("x" and the numbered conditions count as allowed), and whether
+/// these FMUs support the function (capability flags false: directional derivatives,
+/// input/output derivatives, asynchronous steps; Model Exchange is not offered).
+const TABLE: [(&str, [u8; 5], bool); 43] = {
+    const ALL: [u8; 5] = [1, 1, 1, 1, 1];
+    const NONE: [u8; 5] = [0, 0, 0, 0, 0];
+    const GET: [u8; 5] = [0, 1, 1, 1, 1];
+    const SET: [u8; 5] = [1, 1, 1, 0, 0];
+    const STATUS: [u8; 5] = [0, 0, 1, 1, 0];
+    [
+        ("fmi2GetTypesPlatform", ALL, true),
+        ("fmi2GetVersion", ALL, true),
+        ("fmi2SetDebugLogging", ALL, true),
+        ("fmi2FreeInstance", ALL, true),
+        ("fmi2SetupExperiment", [1, 0, 0, 0, 0], true),
+        ("fmi2EnterInitializationMode", [1, 0, 0, 0, 0], true),
+        ("fmi2ExitInitializationMode", [0, 1, 0, 0, 0], true),
+        ("fmi2Terminate", [0, 0, 1, 0, 0], true),
+        ("fmi2Reset", ALL, true),
+        ("fmi2GetReal", GET, true),
+        ("fmi2GetInteger", GET, true),
+        ("fmi2GetBoolean", GET, true),
+        ("fmi2GetString", GET, true),
+        ("fmi2SetReal", SET, true),
+        ("fmi2SetInteger", SET, true),
+        ("fmi2SetBoolean", SET, true),
+        ("fmi2SetString", SET, true),
+        ("fmi2GetFMUstate", ALL, true),
+        ("fmi2SetFMUstate", ALL, true),
+        ("fmi2FreeFMUstate", ALL, true),
+        ("fmi2SerializedFMUstateSize", ALL, true),
+        ("fmi2SerializeFMUstate", ALL, true),
+        ("fmi2DeSerializeFMUstate", ALL, true),
+        ("fmi2GetDirectionalDerivative", GET, false),
+        ("fmi2SetRealInputDerivatives", SET, false),
+        ("fmi2GetRealOutputDerivatives", [0, 0, 1, 1, 1], false),
+        ("fmi2DoStep", [0, 0, 1, 0, 0], true),
+        ("fmi2CancelStep", NONE, false),
+        ("fmi2GetStatus", STATUS, true),
+        ("fmi2GetRealStatus", STATUS, true),
+        ("fmi2GetIntegerStatus", STATUS, true),
+        ("fmi2GetBooleanStatus", STATUS, true),
+        ("fmi2GetStringStatus", STATUS, true),
+        ("fmi2EnterEventMode", NONE, false),
+        ("fmi2NewDiscreteStates", NONE, false),
+        ("fmi2EnterContinuousTimeMode", NONE, false),
+        ("fmi2CompletedIntegratorStep", NONE, false),
+        ("fmi2SetTime", NONE, false),
+        ("fmi2SetContinuousStates", NONE, false),
+        ("fmi2GetDerivatives", NONE, false),
+        ("fmi2GetEventIndicators", NONE, false),
+        ("fmi2GetContinuousStates", NONE, false),
+        ("fmi2GetNominalsOfContinuousStates", NONE, false),
+    ]
+};
+
+/// Variables of one FMU that the calls use: a parameter settable before the end of
+/// initialisation, an input, an output, an enumeration and a Boolean parameter.
+struct Subject {
+    id: &'static str,
+    parameter: (&'static str, f64),
+    input: (&'static str, f64),
+    output: &'static str,
+    enumeration: (&'static str, i32),
+    boolean: Option<(&'static str, i32)>,
+}
+
+const SUBJECTS: [Subject; 2] = [
+    Subject {
+        id: "fmu_plant",
+        parameter: ("M", 2.0),
+        input: ("F", 1.0),
+        output: "x",
+        enumeration: ("disturbance", 1),
+        boolean: None,
+    },
+    Subject {
+        id: "fmu_controller",
+        parameter: ("epsilon", 4.0),
+        input: ("x", 0.1),
+        output: "F",
+        enumeration: ("law", 1),
+        boolean: Some(("limit_force", 0)),
+    },
+];
+
+const H: f64 = 1e-3;
+
+/// A fresh instance driven into `state`; returns it and its next communication point.
+fn enter(host: &Host, name: &str, state: St) -> (fmi2Component, f64) {
+    let c = host.instantiate(name);
+    assert!(!c.is_null(), "{name}: instantiate");
+    let lib = &host.lib;
+    // SAFETY: `c` is a live instance; all arguments are valid.
+    unsafe {
+        if state == St::Instantiated {
+            return (c, 0.0);
+        }
+        assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0), OK);
+        assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+        if state == St::InitializationMode {
+            return (c, 0.0);
+        }
+        assert_eq!(lib.fmi2ExitInitializationMode(c), OK);
+        assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), OK);
+        match state {
+            St::Terminated => assert_eq!(lib.fmi2Terminate(c), OK),
+            St::Error => assert_eq!(lib.fmi2DoStep(c, 5.0, H, 1), ERROR),
+            _ => {}
+        }
+    }
+    (c, H)
+}
+
+/// Calls `function` on `c` (in `state`, next communication point `t`) with valid
+/// arguments; returns its status (`fmi2OK` for the `void` and string functions whose
+/// result was as specified) and whether the instance was freed.
+///
+/// # Safety
+/// `c` is a live instance of `host`.
+unsafe fn call(
+    host: &Host,
+    s: &Subject,
+    c: fmi2Component,
+    state: St,
+    t: f64,
+    function: &str,
+) -> (fmi2Status, bool) {
+    let lib = &host.lib;
+    let before_init = matches!(state, St::Instantiated | St::InitializationMode);
+    let (out, input) = ([host.vr(s.output)], [host.vr(s.input.0)]);
+    let mut real = [f64::NAN; 4];
+    let mut int = [0; 4];
+    // SAFETY: `c` is live and every pointer below is valid for the lengths given.
+    let status = unsafe {
+        match function {
+            "fmi2GetTypesPlatform" => {
+                let p = CStr::from_ptr(lib.fmi2GetTypesPlatform());
+                if p == c"default" { OK } else { ERROR }
+            }
+            "fmi2GetVersion" => {
+                let v = CStr::from_ptr(lib.fmi2GetVersion());
+                if v == c"2.0" { OK } else { ERROR }
+            }
+            "fmi2SetDebugLogging" => lib.fmi2SetDebugLogging(c, 1, 0, null()),
+            "fmi2FreeInstance" => {
+                lib.fmi2FreeInstance(c);
+                return (OK, true);
+            }
+            "fmi2SetupExperiment" => lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0),
+            "fmi2EnterInitializationMode" => lib.fmi2EnterInitializationMode(c),
+            "fmi2ExitInitializationMode" => lib.fmi2ExitInitializationMode(c),
+            "fmi2Terminate" => lib.fmi2Terminate(c),
+            "fmi2Reset" => lib.fmi2Reset(c),
+            "fmi2GetReal" => {
+                let status = lib.fmi2GetReal(c, out.as_ptr(), 1, real.as_mut_ptr());
+                if status == OK {
+                    assert!(real[0].is_finite(), "{} read {}", s.output, real[0]);
+                }
+                status
+            }
+            "fmi2GetInteger" => {
+                let vr = [host.vr(s.enumeration.0)];
+                lib.fmi2GetInteger(c, vr.as_ptr(), 1, int.as_mut_ptr())
+            }
+            "fmi2GetBoolean" => match s.boolean {
+                Some((name, _)) => {
+                    let vr = [host.vr(name)];
+                    lib.fmi2GetBoolean(c, vr.as_ptr(), 1, int.as_mut_ptr())
+                }
+                None => lib.fmi2GetBoolean(c, null(), 0, null_mut()),
+            },
+            "fmi2GetString" => lib.fmi2GetString(c, null(), 0, null_mut()),
+            "fmi2SetReal" => {
+                let (name, value) = if before_init { s.parameter } else { s.input };
+                lib.fmi2SetReal(c, &host.vr(name), 1, &value)
+            }
+            "fmi2SetInteger" if before_init => {
+                lib.fmi2SetInteger(c, &host.vr(s.enumeration.0), 1, &s.enumeration.1)
+            }
+            "fmi2SetInteger" => lib.fmi2SetInteger(c, null(), 0, null()),
+            "fmi2SetBoolean" => match s.boolean {
+                Some((name, value)) if before_init => {
+                    lib.fmi2SetBoolean(c, &host.vr(name), 1, &value)
+                }
+                _ => lib.fmi2SetBoolean(c, null(), 0, null()),
+            },
+            "fmi2SetString" => lib.fmi2SetString(c, null(), 0, null()),
+            "fmi2GetFMUstate" | "fmi2SetFMUstate" | "fmi2FreeFMUstate" => {
+                let mut fmu_state = null_mut();
+                let got = lib.fmi2GetFMUstate(c, &mut fmu_state);
+                let status = match function {
+                    "fmi2GetFMUstate" => got,
+                    "fmi2SetFMUstate" => lib.fmi2SetFMUstate(c, fmu_state),
+                    _ => {
+                        let status = lib.fmi2FreeFMUstate(c, &mut fmu_state);
+                        assert!(fmu_state.is_null(), "freed state set to NULL");
+                        status
+                    }
+                };
+                assert_eq!(lib.fmi2FreeFMUstate(c, &mut fmu_state), OK);
+                status
+            }
+            "fmi2SerializedFMUstateSize" | "fmi2SerializeFMUstate" | "fmi2DeSerializeFMUstate" => {
+                let mut fmu_state = null_mut();
+                assert_eq!(lib.fmi2GetFMUstate(c, &mut fmu_state), OK);
+                let mut size = 0;
+                let sized = lib.fmi2SerializedFMUstateSize(c, fmu_state, &mut size);
+                let mut bytes = vec![0; size];
+                let status = match function {
+                    "fmi2SerializedFMUstateSize" => sized,
+                    "fmi2SerializeFMUstate" => {
+                        lib.fmi2SerializeFMUstate(c, fmu_state, bytes.as_mut_ptr(), size)
+                    }
+                    _ => {
+                        assert_eq!(
+                            lib.fmi2SerializeFMUstate(c, fmu_state, bytes.as_mut_ptr(), size),
+                            OK
+                        );
+                        let mut copy = null_mut();
+                        let status =
+                            lib.fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy);
+                        assert_eq!(lib.fmi2FreeFMUstate(c, &mut copy), OK);
+                        status
+                    }
+                };
+                assert_eq!(lib.fmi2FreeFMUstate(c, &mut fmu_state), OK);
+                status
+            }
+            "fmi2GetDirectionalDerivative" => lib.fmi2GetDirectionalDerivative(
+                c,
+                out.as_ptr(),
+                1,
+                input.as_ptr(),
+                1,
+                &1.0,
+                real.as_mut_ptr(),
+            ),
+            "fmi2SetRealInputDerivatives" => {
+                lib.fmi2SetRealInputDerivatives(c, input.as_ptr(), 1, &1, &0.0)
+            }
+            "fmi2GetRealOutputDerivatives" => {
+                lib.fmi2GetRealOutputDerivatives(c, out.as_ptr(), 1, &1, real.as_mut_ptr())
+            }
+            "fmi2DoStep" => lib.fmi2DoStep(c, t, H, 1),
+            "fmi2CancelStep" => lib.fmi2CancelStep(c),
+            "fmi2GetStatus" => {
+                lib.fmi2GetStatus(c, binding::fmi2StatusKind_fmi2DoStepStatus, &mut 0)
+            }
+            "fmi2GetRealStatus" => {
+                let kind = binding::fmi2StatusKind_fmi2LastSuccessfulTime;
+                let status = lib.fmi2GetRealStatus(c, kind, real.as_mut_ptr());
+                if status == OK {
+                    assert_eq!(real[0], t, "last successful time");
+                }
+                status
+            }
+            "fmi2GetIntegerStatus" => {
+                let kind = binding::fmi2StatusKind_fmi2DoStepStatus;
+                lib.fmi2GetIntegerStatus(c, kind, int.as_mut_ptr())
+            }
+            "fmi2GetBooleanStatus" => {
+                let kind = binding::fmi2StatusKind_fmi2Terminated;
+                int[0] = 7;
+                let status = lib.fmi2GetBooleanStatus(c, kind, int.as_mut_ptr());
+                if status == OK {
+                    assert_eq!(int[0], 0, "the FMU never asks to terminate");
+                }
+                status
+            }
+            "fmi2GetStringStatus" => {
+                let kind = binding::fmi2StatusKind_fmi2PendingStatus;
+                lib.fmi2GetStringStatus(c, kind, &mut null())
+            }
+            "fmi2EnterEventMode" => lib.fmi2EnterEventMode(c),
+            "fmi2NewDiscreteStates" => {
+                lib.fmi2NewDiscreteStates(c, &mut binding::fmi2EventInfo::default())
+            }
+            "fmi2EnterContinuousTimeMode" => lib.fmi2EnterContinuousTimeMode(c),
+            "fmi2CompletedIntegratorStep" => {
+                let (mut event, mut stop) = (0, 0);
+                lib.fmi2CompletedIntegratorStep(c, 1, &mut event, &mut stop)
+            }
+            "fmi2SetTime" => lib.fmi2SetTime(c, t),
+            "fmi2SetContinuousStates" => lib.fmi2SetContinuousStates(c, real.as_ptr(), 4),
+            "fmi2GetDerivatives" => lib.fmi2GetDerivatives(c, real.as_mut_ptr(), 4),
+            "fmi2GetEventIndicators" => lib.fmi2GetEventIndicators(c, real.as_mut_ptr(), 0),
+            "fmi2GetContinuousStates" => lib.fmi2GetContinuousStates(c, real.as_mut_ptr(), 4),
+            "fmi2GetNominalsOfContinuousStates" => {
+                lib.fmi2GetNominalsOfContinuousStates(c, real.as_mut_ptr(), 4)
+            }
+            other => panic!("no call for {other}"),
+        }
+    };
+    (status, false)
+}
+
+/// Whether the instance is in `error` now: from instantiated, initialisation mode and
+/// step complete an empty `fmi2SetReal` is `fmi2OK`, in `error` it is refused.
+fn probe_error(host: &Host, c: fmi2Component) -> bool {
+    // SAFETY: live instance; NULL arrays with 0 elements are valid.
+    unsafe { host.lib.fmi2SetReal(c, null(), 0, null()) == ERROR }
+}
+
+#[test]
+fn every_function_in_every_state_gives_the_standards_status() {
+    let mut pairs = 0;
+    let mut failures = Vec::new();
+    for s in &SUBJECTS {
+        let host = Host::new(s.id);
+        for (function, allowed, supported) in TABLE {
+            for (k, state) in STATES.into_iter().enumerate() {
+                let name = format!("cf-{}-{function}-{state:?}", s.id);
+                let (c, t) = enter(&host, &name, state);
+                let lines_before = logged(&name).len();
+                // SAFETY: `c` is a live instance of `host`.
+                let (status, freed) = unsafe { call(&host, s, c, state, t, function) };
+                let new_lines = logged(&name)[lines_before..].to_vec();
+                let ok_status = match function {
+                    "fmi2GetStatus" | "fmi2GetIntegerStatus" | "fmi2GetStringStatus" => DISCARD,
+                    _ => OK,
+                };
+                let expected = if allowed[k] == 1 && supported {
+                    ok_status
+                } else {
+                    ERROR
+                };
+                let errors: Vec<&String> = new_lines
+                    .iter()
+                    .filter(|m| m.contains("illegal call") || m.contains("not supported"))
+                    .collect();
+                let problem = if status != expected {
+                    Some(format!("status {status}, expected {expected}"))
+                } else if expected == ERROR && !new_lines.iter().any(|m| m.contains(function)) {
+                    Some(format!(
+                        "refused without a log line naming it: {new_lines:?}"
+                    ))
+                } else if expected != ERROR && !errors.is_empty() {
+                    Some(format!("allowed but logged {errors:?}"))
+                } else if expected == ERROR
+                    && matches!(
+                        state,
+                        St::Instantiated | St::InitializationMode | St::StepComplete
+                    )
+                    && !probe_error(&host, c)
+                {
+                    Some("refused but the instance did not enter the error state".into())
+                } else {
+                    None
+                };
+                if let Some(p) = problem {
+                    failures.push(format!("{} {function} in {state:?}: {p}", s.id));
+                }
+                if !freed {
+                    // SAFETY: live instance, freed once.
+                    unsafe { host.lib.fmi2FreeInstance(c) };
+                }
+                pairs += 1;
+            }
+        }
+        // fmi2Instantiate is allowed in the start state only: every pair above began
+        // with it; the wrong-GUID and NULL-argument refusals are in abi.rs.
+    }
+    println!(
+        "conformance: {} (function, state) pairs per FMU, {pairs} calls over both FMUs \
+         (+ fmi2Instantiate in `start`); unreachable: stepInProgress, stepFailed, \
+         stepCanceled, fatal",
+        TABLE.len() * STATES.len()
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(pairs, 2 * 43 * 5);
+}
+
+#[test]
+fn after_an_error_the_instance_recovers_only_by_reset_or_a_saved_state() {
+    for s in &SUBJECTS {
+        let host = Host::new(s.id);
+        let lib = &host.lib;
+        let (c, _) = enter(&host, "cf-recover", St::StepComplete);
+        // SAFETY: `c` is live; all pointers valid.
+        unsafe {
+            let mut saved = null_mut();
+            assert_eq!(lib.fmi2GetFMUstate(c, &mut saved), OK);
+            assert_eq!(lib.fmi2DoStep(c, 7.0, H, 1), ERROR, "wrong time");
+            assert_eq!(
+                lib.fmi2DoStep(c, H, H, 1),
+                ERROR,
+                "right time, but in error"
+            );
+            assert_eq!(lib.fmi2Terminate(c), ERROR);
+            // A state saved before the error continues the simulation.
+            assert_eq!(lib.fmi2SetFMUstate(c, saved), OK);
+            assert_eq!(lib.fmi2DoStep(c, H, H, 1), OK);
+            assert_eq!(lib.fmi2FreeFMUstate(c, &mut saved), OK);
+            // Reset starts over.
+            assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), ERROR);
+            assert_eq!(lib.fmi2Reset(c), OK);
+            assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+            assert_eq!(lib.fmi2ExitInitializationMode(c), OK);
+            assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), OK);
+            lib.fmi2FreeInstance(c);
+        }
+    }
+}
+
+/// An instance driven to step complete at t = 0 (no stop time), after `configure` ran
+/// in the instantiated state.
+fn initialised(host: &Host, name: &str, configure: impl FnOnce(fmi2Component)) -> fmi2Component {
+    let c = host.instantiate(name);
+    assert!(!c.is_null());
+    configure(c);
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(host.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(host.lib.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(host.lib.fmi2ExitInitializationMode(c), OK);
+    }
+    c
+}
+
+fn set_real(host: &Host, c: fmi2Component, name: &str, value: f64) -> fmi2Status {
+    // SAFETY: live instance, one value.
+    unsafe { host.lib.fmi2SetReal(c, &host.vr(name), 1, &value) }
+}
+
+fn get_real(host: &Host, c: fmi2Component, name: &str) -> (fmi2Status, f64) {
+    let mut value = f64::NAN;
+    // SAFETY: live instance, one value.
+    let status = unsafe { host.lib.fmi2GetReal(c, &host.vr(name), 1, &mut value) };
+    (status, value)
+}
+
+/// Real variables with their declared `min` and `max`, read from the FMU's own
+/// `modelDescription.xml`.
+fn declared_ranges(host: &Host) -> Vec<(String, Option<f64>, Option<f64>)> {
+    use quick_xml::events::Event;
+    let xml = std::fs::read_to_string(host.fmu.archive_path().join("modelDescription.xml"))
+        .expect("modelDescription.xml");
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let (mut out, mut name) = (Vec::new(), String::new());
+    loop {
+        match reader.read_event().expect("well-formed XML") {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |key: &str| {
+                    e.try_get_attribute(key)
+                        .ok()
+                        .flatten()
+                        .map(|a| a.value.to_string())
+                };
+                match e.name().as_ref() {
+                    "ScalarVariable" => name = attr("name").unwrap_or_default(),
+                    "Real" if !name.is_empty() => {
+                        let num = |k: &str| attr(k).map(|v| v.parse::<f64>().unwrap());
+                        out.push((name.clone(), num("min"), num("max")));
+                    }
+                    _ => {}
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn every_declared_range_is_enforced_with_name_and_range_and_bounds_are_accepted() {
+    let mut checked = 0;
+    for s in &SUBJECTS {
+        let host = Host::new(s.id);
+        for (name, min, max) in declared_ranges(&host) {
+            let bad = [
+                min.map(|m| m - m.abs().max(1e-12)),
+                max.map(|m| m + m.abs().max(1e-12)),
+            ];
+            let has_range = min.is_some() || max.is_some();
+            let values = bad
+                .into_iter()
+                .flatten()
+                .chain(has_range.then_some(f64::NAN));
+            for value in values {
+                let tag = format!("range-{}-{name}-{value}", s.id);
+                let c = host.instantiate(&tag);
+                assert_eq!(set_real(&host, c, &name, value), ERROR, "{tag}");
+                let lines = logged(&tag);
+                assert!(
+                    lines
+                        .iter()
+                        .any(|m| m.contains(&format!("{name} = {value}")) && m.contains("allowed")),
+                    "{tag}: {lines:?}"
+                );
+                // SAFETY: live instance, freed once.
+                unsafe { host.lib.fmi2FreeInstance(c) };
+                checked += 1;
+            }
+            for bound in [min, max].into_iter().flatten() {
+                let tag = format!("bound-{}-{name}", s.id);
+                let c = host.instantiate(&tag);
+                assert_eq!(set_real(&host, c, &name, bound), OK, "{name} = {bound}");
+                // SAFETY: live instance, freed once.
+                unsafe { host.lib.fmi2FreeInstance(c) };
+            }
+        }
+    }
+    println!("ranges: {checked} out-of-range values refused by name and range");
+    assert!(checked >= 20, "only {checked} out-of-range cases");
+}
+
+#[test]
+fn wrong_targets_are_refused_and_change_nothing() {
+    type Misuse = fn(&Host, fmi2Component) -> fmi2Status;
+    // SAFETY (every entry): a live instance; every array holds one element.
+    let cases: [(&str, Misuse, &str); 7] = [
+        (
+            "unknown vr",
+            |h, c| unsafe { h.lib.fmi2SetReal(c, &9999, 1, &1.0) },
+            "unknown value reference 9999",
+        ),
+        (
+            "unknown vr (get)",
+            |h, c| unsafe { h.lib.fmi2GetReal(c, &9999, 1, &mut 0.0) },
+            "unknown value reference 9999",
+        ),
+        (
+            "an output",
+            |h, c| unsafe { h.lib.fmi2SetReal(c, &h.vr("x"), 1, &1.0) },
+            "x (Output, Continuous) cannot be set",
+        ),
+        (
+            "a fixed parameter after initialisation",
+            |h, c| unsafe { h.lib.fmi2SetReal(c, &h.vr("M"), 1, &30.0) },
+            "M (Parameter, Fixed) cannot be set",
+        ),
+        (
+            "SetInteger on a Real",
+            |h, c| unsafe { h.lib.fmi2SetInteger(c, &h.vr("F"), 1, &1) },
+            "unknown value reference 10",
+        ),
+        (
+            "SetBoolean on a Real",
+            |h, c| unsafe { h.lib.fmi2SetBoolean(c, &h.vr("F"), 1, &1) },
+            "unknown value reference 10",
+        ),
+        (
+            "SetReal on an enumeration",
+            |h, c| unsafe { h.lib.fmi2SetReal(c, &h.vr("disturbance"), 1, &1.0) },
+            "unknown value reference 4",
+        ),
+    ];
+    let host = Host::new("fmu_plant");
+    for (what, misuse, reason) in cases {
+        let tag = format!("target-{what}");
+        let c = initialised(&host, &tag, |_| {});
+        assert_eq!(set_real(&host, c, "F", 3.0), OK);
+        assert_eq!(misuse(&host, c), ERROR, "{what}");
+        let lines = logged(&tag);
+        assert!(
+            lines.iter().any(|m| m.contains(reason)),
+            "{what}: {lines:?}"
+        );
+        // In `error` the values stay readable and unchanged ("loses nothing").
+        assert_eq!(get_real(&host, c, "x"), (OK, 0.0), "{what}");
+        assert_eq!(get_real(&host, c, "M"), (OK, 24.0), "{what}");
+        assert_eq!(get_real(&host, c, "F"), (OK, 3.0), "{what}");
+        // SAFETY: live instance, freed once.
+        unsafe { host.lib.fmi2FreeInstance(c) };
+    }
+    // A multi-value set with one bad entry writes none of them.
+    let c = host.instantiate("target-partial");
+    let (vrs, values) = ([host.vr("M"), host.vr("L")], [30.0, -1.0]);
+    // SAFETY: live instance; both arrays hold two elements.
+    unsafe {
+        assert_eq!(
+            host.lib.fmi2SetReal(c, vrs.as_ptr(), 2, values.as_ptr()),
+            ERROR
+        );
+    }
+    assert_eq!(
+        get_real(&host, c, "M"),
+        (OK, 24.0),
+        "M not written when L was refused"
+    );
+    // SAFETY: live instance, freed once.
+    unsafe { host.lib.fmi2FreeInstance(c) };
+}
+
+/// Steps `c` `n` times from 0 by `H`; every `fmi2OK` must leave every output finite,
+/// every refusal must be logged. Returns the statuses.
+fn step_and_check(
+    host: &Host,
+    c: fmi2Component,
+    tag: &str,
+    outputs: &[&str],
+    n: usize,
+) -> Vec<fmi2Status> {
+    let mut statuses = Vec::new();
+    for k in 0..n {
+        // SAFETY: live instance.
+        let status = unsafe { host.lib.fmi2DoStep(c, k as f64 * H, H, 1) };
+        statuses.push(status);
+        if status != OK {
+            assert_eq!(status, ERROR, "{tag}: only OK or Error");
+            assert!(!logged(tag).is_empty(), "{tag}: refused without a log line");
+            break;
+        }
+        for name in outputs {
+            let (s, y) = get_real(host, c, name);
+            assert!(s == OK && y.is_finite(), "{tag}: {name} = {y} with fmi2OK");
+        }
+    }
+    statuses
+}
+
+/// Values a hostile host sends: non-finite, denormal, huge, and angles past ±π.
+const HOSTILE: [f64; 12] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    5e-324,
+    -2.2e-308,
+    1e9,
+    -1e9,
+    4.0,
+    -7.0,
+    1e6,
+    1e300,
+    f64::MAX,
+];
+
+#[test]
+fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
+    let mut tally = [0usize; 2];
+    let plant = Host::new("fmu_plant");
+    let plant_outputs = ["x", "v", "theta", "omega", "F_applied", "d1", "d2"];
+    for input in ["F", "d1_ext", "d2_ext"] {
+        for value in HOSTILE {
+            let tag = format!("hostile-plant-{input}-{value}");
+            let c = initialised(&plant, &tag, |_| {});
+            assert_eq!(
+                set_real(&plant, c, input, value),
+                OK,
+                "inputs are checked at the step"
+            );
+            let statuses = step_and_check(&plant, c, &tag, &plant_outputs, 200);
+            if value.is_nan() || value.is_infinite() {
+                assert_eq!(statuses, [ERROR], "{tag}");
+            }
+            tally[usize::from(statuses.contains(&ERROR))] += 1;
+            // SAFETY: live instance, freed once.
+            unsafe { plant.lib.fmi2FreeInstance(c) };
+        }
+    }
+    // Initial angles and rates past ±π, with the paper's friction and drag.
+    for parameter in ["theta0", "omega0", "x0", "v0"] {
+        for value in HOSTILE.into_iter().filter(|v| v.is_finite()) {
+            let tag = format!("hostile-plant-{parameter}-{value}");
+            let c = initialised(&plant, &tag, |c| {
+                assert_eq!(set_real(&plant, c, parameter, value), OK);
+                // SAFETY: live instance; `disturbance` = paper (2).
+                unsafe { plant.lib.fmi2SetInteger(c, &plant.vr("disturbance"), 1, &2) };
+            });
+            assert_eq!(set_real(&plant, c, "F", 10.0), OK);
+            let statuses = step_and_check(&plant, c, &tag, &plant_outputs, 200);
+            tally[usize::from(statuses.contains(&ERROR))] += 1;
+            // SAFETY: live instance, freed once.
+            unsafe { plant.lib.fmi2FreeInstance(c) };
+        }
+    }
+    let controller = Host::new("fmu_controller");
+    let controller_outputs = ["F", "x_ref", "e", "s", "N_hat"];
+    for law in [1, 2, 3] {
+        for input in ["x", "v", "theta", "omega", "F_applied"] {
+            for value in HOSTILE {
+                let tag = format!("hostile-controller-{law}-{input}-{value}");
+                let c = initialised(&controller, &tag, |c| {
+                    // SAFETY: live instance.
+                    unsafe {
+                        controller
+                            .lib
+                            .fmi2SetInteger(c, &controller.vr("law"), 1, &law)
+                    };
+                });
+                assert_eq!(set_real(&controller, c, input, value), OK);
+                let statuses = step_and_check(&controller, c, &tag, &controller_outputs, 50);
+                if value.is_nan() || value.is_infinite() {
+                    assert_eq!(statuses, [ERROR], "{tag}");
+                }
+                tally[usize::from(statuses.contains(&ERROR))] += 1;
+                // SAFETY: live instance, freed once.
+                unsafe { controller.lib.fmi2FreeInstance(c) };
+            }
+        }
+    }
+    println!(
+        "hostile values: {} runs, {} with finite outputs throughout, {} refused with fmi2Error",
+        tally[0] + tally[1],
+        tally[0],
+        tally[1]
+    );
+}
+
+#[test]
+fn variable_steps_from_1e_6_to_0_1_s_land_exactly_on_t_plus_h() {
+    use crane::plant::{Plant, PlantConfig};
+    let host = Host::new("fmu_plant");
+    let c = initialised(&host, "variable-steps", |_| {});
+    let mut reference = Plant::new(PlantConfig::default()).unwrap();
+    // Log-uniform step sizes over five decades, from a fixed linear congruential sequence.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let (mut t, mut steps) = (0.0f64, 0);
+    while t < 3.0 {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+        let h = 10f64.powf(-6.0 + 5.0 * u);
+        let force = 40.0 * (3.0 * t).sin();
+        assert_eq!(set_real(&host, c, "F", force), OK);
+        // SAFETY: live instance.
+        assert_eq!(unsafe { host.lib.fmi2DoStep(c, t, h, 1) }, OK, "h = {h}");
+        reference.step(force, h).unwrap();
+        t += h;
+        let mut last = 0.0;
+        // SAFETY: live instance.
+        let status = unsafe {
+            host.lib
+                .fmi2GetRealStatus(c, binding::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last)
+        };
+        assert_eq!((status, last), (OK, t), "lands exactly on t + h");
+        steps += 1;
+    }
+    let s = reference.outputs().state;
+    for (name, want) in [
+        ("x", s.x),
+        ("v", s.v),
+        ("theta", s.theta),
+        ("omega", s.omega),
+    ] {
+        assert_eq!(
+            get_real(&host, c, name),
+            (OK, want),
+            "{name} equals the core plant"
+        );
+    }
+    println!("variable steps: {steps} steps of 1e-6 … 0.1 s to t = {t} s, bit-identical");
+    // SAFETY: live instance, freed once.
+    unsafe { host.lib.fmi2FreeInstance(c) };
+}
