@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Every check the project has: formatting, clippy (warnings are errors), a build of the
 # benchmarks, packing both FMUs, the Rust tests (cargo test, including the black-box
-# tests that load the .fmu files through the fmi importer) and the Python tests (pytest
-# with fmpy). Installs what a fresh machine lacks: the rustfmt/clippy components,
-# libclang-dev (bindgen, for the fmi crate) and a venv with the pinned requirements.
+# tests that load the .fmu files through the fmi importer: conformance suite, fuzzer,
+# panic safety, concurrency), valgrind memcheck over both FMUs (scripts/valgrind.sh) and
+# the Python tests (pytest with fmpy). Installs what a fresh machine lacks: the
+# rustfmt/clippy components, libclang-dev (bindgen, for the fmi crate), valgrind and a
+# venv with the pinned requirements.
 # Ends with one line: "tests: N passed, M failed".
 # Usage: scripts/test.sh
 set -euo pipefail
@@ -16,7 +18,7 @@ if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 
   rustup component add rustfmt clippy
 fi
 missing=()
-for pkg in libclang-dev; do
+for pkg in libclang-dev valgrind; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -43,6 +45,9 @@ trap 'rm -f "$log"' EXIT
 
 step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
+
+step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
+scripts/valgrind.sh
 
 step "pytest"
 "$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"

@@ -395,6 +395,11 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
             return;
         };
         live.swap_remove(i);
+        if live.is_empty() {
+            // Give the buffer back: a host may unload the library next, and a static's
+            // heap buffer would then be lost (valgrind's "definitely lost").
+            *live = Vec::new();
+        }
     }
     // SAFETY: `c` was live, so it is a `Component<M>` made by `Box::into_raw` in
     // `instantiate`; it left the registry above, so it is dropped exactly once.

@@ -4,7 +4,9 @@
 //! plant's parameters, and couples the two by Gauss–Seidel (controller first) or Jacobi,
 //! the same two couplings as `crane::runner`.
 
+pub mod fuzz;
 pub mod host;
+pub mod standard;
 
 use crane::paper::{Case, Method};
 use crane::plant::DisturbanceModel;

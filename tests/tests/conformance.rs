@@ -7,7 +7,7 @@
 //! (`fmi2OK`; `fmi2Discard` for a status kind the FMU has nothing to report on), no
 //! error logged, no NaN read. Disallowed, or a capability the model description does
 //! not declare: `fmi2Error`, a log line naming the function, and the instance is in
-//! `error` afterwards. The table below is transcribed from the standard, independently
+//! `error` afterwards. The table (`crane_fmu_tests::standard`) is transcribed from the standard, independently
 //! of the implementation's own (`fmi2_export::instance::Call::allowed_in`).
 //!
 //! The states `stepInProgress`, `stepFailed`, `stepCanceled` and `fatal` are not
@@ -16,85 +16,11 @@
 //! that no call sequence ever produces those statuses).
 
 use crane_fmu_tests::host::{DISCARD, ERROR, Host, OK, logged};
+use crane_fmu_tests::standard::{STATES, St, TABLE};
 use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
 use fmi::traits::FmiImport;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
-
-/// The states an instance of these FMUs can be in.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    Terminated,
-    Error,
-}
-
-const STATES: [St; 5] = [
-    St::Instantiated,
-    St::InitializationMode,
-    St::StepComplete,
-    St::Terminated,
-    St::Error,
-];
-
-/// FMI 2.0.5 §4.2.4, columns instantiated, Initialization Mode, stepComplete,
-/// terminated, error ("x" and the numbered conditions count as allowed), and whether
-/// these FMUs support the function (capability flags false: directional derivatives,
-/// input/output derivatives, asynchronous steps; Model Exchange is not offered).
-const TABLE: [(&str, [u8; 5], bool); 43] = {
-    const ALL: [u8; 5] = [1, 1, 1, 1, 1];
-    const NONE: [u8; 5] = [0, 0, 0, 0, 0];
-    const GET: [u8; 5] = [0, 1, 1, 1, 1];
-    const SET: [u8; 5] = [1, 1, 1, 0, 0];
-    const STATUS: [u8; 5] = [0, 0, 1, 1, 0];
-    [
-        ("fmi2GetTypesPlatform", ALL, true),
-        ("fmi2GetVersion", ALL, true),
-        ("fmi2SetDebugLogging", ALL, true),
-        ("fmi2FreeInstance", ALL, true),
-        ("fmi2SetupExperiment", [1, 0, 0, 0, 0], true),
-        ("fmi2EnterInitializationMode", [1, 0, 0, 0, 0], true),
-        ("fmi2ExitInitializationMode", [0, 1, 0, 0, 0], true),
-        ("fmi2Terminate", [0, 0, 1, 0, 0], true),
-        ("fmi2Reset", ALL, true),
-        ("fmi2GetReal", GET, true),
-        ("fmi2GetInteger", GET, true),
-        ("fmi2GetBoolean", GET, true),
-        ("fmi2GetString", GET, true),
-        ("fmi2SetReal", SET, true),
-        ("fmi2SetInteger", SET, true),
-        ("fmi2SetBoolean", SET, true),
-        ("fmi2SetString", SET, true),
-        ("fmi2GetFMUstate", ALL, true),
-        ("fmi2SetFMUstate", ALL, true),
-        ("fmi2FreeFMUstate", ALL, true),
-        ("fmi2SerializedFMUstateSize", ALL, true),
-        ("fmi2SerializeFMUstate", ALL, true),
-        ("fmi2DeSerializeFMUstate", ALL, true),
-        ("fmi2GetDirectionalDerivative", GET, false),
-        ("fmi2SetRealInputDerivatives", SET, false),
-        ("fmi2GetRealOutputDerivatives", [0, 0, 1, 1, 1], false),
-        ("fmi2DoStep", [0, 0, 1, 0, 0], true),
-        ("fmi2CancelStep", NONE, false),
-        ("fmi2GetStatus", STATUS, true),
-        ("fmi2GetRealStatus", STATUS, true),
-        ("fmi2GetIntegerStatus", STATUS, true),
-        ("fmi2GetBooleanStatus", STATUS, true),
-        ("fmi2GetStringStatus", STATUS, true),
-        ("fmi2EnterEventMode", NONE, false),
-        ("fmi2NewDiscreteStates", NONE, false),
-        ("fmi2EnterContinuousTimeMode", NONE, false),
-        ("fmi2CompletedIntegratorStep", NONE, false),
-        ("fmi2SetTime", NONE, false),
-        ("fmi2SetContinuousStates", NONE, false),
-        ("fmi2GetDerivatives", NONE, false),
-        ("fmi2GetEventIndicators", NONE, false),
-        ("fmi2GetContinuousStates", NONE, false),
-        ("fmi2GetNominalsOfContinuousStates", NONE, false),
-    ]
-};
 
 /// Variables of one FMU that the calls use: a parameter settable before the end of
 /// initialisation, an input, an output, an enumeration and a Boolean parameter.
@@ -788,4 +714,42 @@ fn variable_steps_from_1e_6_to_0_1_s_land_exactly_on_t_plus_h() {
     println!("variable steps: {steps} steps of 1e-6 … 0.1 s to t = {t} s, bit-identical");
     // SAFETY: live instance, freed once.
     unsafe { host.lib.fmi2FreeInstance(c) };
+}
+
+/// Regression (found by the fuzzer under valgrind): a freed FMU state, one of another
+/// instance, and a second `fmi2FreeInstance` were read from freed memory. Now each
+/// state belongs to its instance and is looked up before it is read, and freed
+/// components are ignored. (valgrind in `scripts/valgrind.sh` is the proof that nothing
+/// is read; this test pins the statuses and messages.)
+#[test]
+fn freed_and_foreign_fmu_states_are_refused_and_a_second_free_is_ignored() {
+    let host = Host::new("fmu_controller");
+    let lib = &host.lib;
+    let (a, _) = enter(&host, "owner-a", St::StepComplete);
+    let (b, _) = enter(&host, "owner-b", St::StepComplete);
+    // SAFETY: `a` and `b` are live until freed below; the stale and foreign state
+    // pointers are checked by the FMU before any read.
+    unsafe {
+        let (mut sa, mut sb) = (null_mut(), null_mut());
+        assert_eq!(lib.fmi2GetFMUstate(a, &mut sa), OK);
+        assert_eq!(lib.fmi2GetFMUstate(b, &mut sb), OK);
+        assert_eq!(lib.fmi2SetFMUstate(a, sb), ERROR, "b's state in a");
+        assert!(
+            logged("owner-a")
+                .iter()
+                .any(|m| m.contains("not a live state of this instance"))
+        );
+        assert_eq!(lib.fmi2Reset(a), OK);
+        let stale = sa;
+        assert_eq!(lib.fmi2FreeFMUstate(a, &mut sa), OK);
+        assert_eq!(lib.fmi2SetFMUstate(a, stale), ERROR, "a freed state");
+        assert_eq!(lib.fmi2Reset(a), OK);
+        let mut again = stale;
+        assert_eq!(lib.fmi2FreeFMUstate(a, &mut again), ERROR, "freed twice");
+        // b still holds sb: freeing b frees it (valgrind: nothing lost).
+        lib.fmi2FreeInstance(b);
+        lib.fmi2FreeInstance(b);
+        lib.fmi2FreeInstance(a);
+        lib.fmi2FreeInstance(a);
+    }
 }

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Leak and memory-error check of both packaged FMUs under valgrind's memcheck, through
+# the C functions as a host calls them:
+#   - tests/src/bin/leak-cycles.rs: 1000 instantiate → run → free cycles and 1000
+#     FMU-state get/free cycles per FMU;
+#   - tests/src/bin/fuzz-calls.rs: 20,000 random calls of the fuzzer (hostile arguments,
+#     freed and foreign FMU states, double frees).
+# Each must end with 0 bytes definitely or indirectly lost and 0 errors (invalid reads
+# and writes included). Installs valgrind (Debian) if missing. Needs target/fmu/*.fmu
+# (scripts/package.sh).
+# Usage: scripts/valgrind.sh [cycles] [fuzz calls]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cycles=${1:-1000}
+calls=${2:-20000}
+
+if ! command -v valgrind >/dev/null 2>&1; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
+fi
+cargo build --quiet --release -p crane-fmu-tests --bin leak-cycles --bin fuzz-calls
+
+memcheck() {
+  local name=$1; shift
+  local log=target/valgrind-$name.log status=0
+  valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect \
+    --errors-for-leak-kinds=definite,indirect --error-exitcode=1 --log-file="$log" \
+    "$@" || status=$?
+  echo "valgrind $name:"
+  grep -E 'definitely lost|indirectly lost|All heap blocks were freed|ERROR SUMMARY' "$log" | sed 's/^==[0-9]*== */  /'
+  # Both lost lines must read 0 bytes, and there must be no error at all.
+  if [ "$status" -ne 0 ] ||
+     ! grep -qE 'definitely lost: 0 bytes|All heap blocks were freed' "$log" ||
+     ! grep -qE 'ERROR SUMMARY: 0 errors' "$log"; then
+    echo "valgrind $name: leaks or memory errors, see $log" >&2
+    exit 1
+  fi
+}
+
+memcheck leak-cycles target/release/leak-cycles "$cycles"
+memcheck fuzz target/release/fuzz-calls "$calls"
+echo "valgrind: clean"

@@ -1,0 +1,98 @@
+//! Panic safety through a built library: the test-only `fmu_panic` FMU (same generic
+//! FMI layer as the shipped ones, see `tests/fmu-panic`) panics inside its model on
+//! demand. Each panic must come back as `fmi2Error` with a log line naming the call and
+//! the panic message, leave the instance in `error` (where reset still works) and
+//! leave the host process running.
+
+use crane_fmu_tests::host::{ERROR, Host, OK, logged};
+use std::ptr::null_mut;
+
+fn panic_fmu() -> Host {
+    let path = crane_fmu_tests::fmu_dir().join("../fmu-test/fmu_panic.fmu");
+    Host::from_path(&path, "fmu_panic")
+}
+
+const H: f64 = 1e-3;
+
+#[test]
+fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
+    let host = panic_fmu();
+    let lib = &host.lib;
+    let trigger = host.vr("trigger");
+    let y = host.vr("y");
+    // (trigger value, the call that panics, what the log line must contain)
+    type Provoke = fn(&Host, *mut std::ffi::c_void) -> u32;
+    let cases: [(f64, &str, Provoke); 4] = [
+        // SAFETY (every entry): a live instance in step complete at t = 0.
+        (1.0, "fmi2DoStep", |h, c| unsafe {
+            h.lib.fmi2DoStep(c, 0.0, H, 1)
+        }),
+        (2.0, "fmi2GetReal", |h, c| unsafe {
+            h.lib.fmi2GetReal(c, &h.vr("y"), 1, &mut 0.0)
+        }),
+        (4.0, "fmi2SetReal", |h, c| unsafe {
+            h.lib.fmi2SetReal(c, &h.vr("trigger"), 1, &4.0)
+        }),
+        (5.0, "fmi2SerializedFMUstateSize", |h, c| unsafe {
+            let mut state = null_mut();
+            assert_eq!(h.lib.fmi2GetFMUstate(c, &mut state), OK);
+            let mut size = 0;
+            let status = h.lib.fmi2SerializedFMUstateSize(c, state, &mut size);
+            assert_eq!(h.lib.fmi2FreeFMUstate(c, &mut state), OK);
+            status
+        }),
+    ];
+    for (value, call, provoke) in cases {
+        let name = format!("panic-{call}");
+        let c = host.instantiate(&name);
+        // SAFETY: live instance; one value per array.
+        unsafe {
+            assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+            assert_eq!(lib.fmi2ExitInitializationMode(c), OK);
+            if value != 4.0 {
+                assert_eq!(lib.fmi2SetReal(c, &trigger, 1, &value), OK);
+            }
+        }
+        assert_eq!(provoke(&host, c), ERROR, "{call}");
+        let lines = logged(&name);
+        assert!(
+            lines
+                .iter()
+                .any(|m| m.starts_with(call) && m.contains("internal error (panic): test panic")),
+            "{call}: {lines:?}"
+        );
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), ERROR, "{call}: in error now");
+            // Reset brings it back, and it steps again.
+            assert_eq!(lib.fmi2Reset(c), OK);
+            assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+            assert_eq!(lib.fmi2ExitInitializationMode(c), OK);
+            assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), OK);
+            let mut steps = 0.0;
+            assert_eq!(lib.fmi2GetReal(c, &y, 1, &mut steps), OK);
+            assert_eq!(steps, 1.0);
+            lib.fmi2FreeInstance(c);
+        }
+    }
+
+    // A panic while leaving initialisation mode.
+    let c = host.instantiate("panic-init");
+    // SAFETY: live instance; one value per array.
+    unsafe {
+        assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(lib.fmi2SetReal(c, &trigger, 1, &3.0), OK);
+        assert_eq!(lib.fmi2ExitInitializationMode(c), ERROR);
+        lib.fmi2FreeInstance(c);
+    }
+    assert!(
+        logged("panic-init")
+            .iter()
+            .any(|m| m.contains("fmi2ExitInitializationMode: internal error (panic)")),
+        "{:?}",
+        logged("panic-init")
+    );
+}
