@@ -42,7 +42,15 @@ impl Host {
         Self::load(crate::import(id), id)
     }
 
-    /// Loads the FMU at `path` (e.g. the test-only `target/fmu-test/fmu_panic.fmu`).
+    /// Loads the test-only `target/fmu-test/fmu_panic.fmu` (see `tests/fmu-panic`).
+    pub fn panic_fmu() -> Self {
+        Self::from_path(
+            &crate::fmu_dir().join("../fmu-test/fmu_panic.fmu"),
+            "fmu_panic",
+        )
+    }
+
+    /// Loads the FMU at `path`.
     pub fn from_path(path: &Path, id: &str) -> Self {
         assert!(
             path.exists(),

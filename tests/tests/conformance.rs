@@ -534,6 +534,25 @@ fn wrong_targets_are_refused_and_change_nothing() {
         // SAFETY: live instance, freed once.
         unsafe { host.lib.fmi2FreeInstance(c) };
     }
+    // A constant and a calculated parameter, in every state that allows fmi2SetReal (the
+    // shipped FMUs have neither; the test-only FMU runs on the same layer).
+    let test_fmu = Host::panic_fmu();
+    for name in ["k", "twice_trigger"] {
+        for state in [St::Instantiated, St::InitializationMode, St::StepComplete] {
+            let tag = format!("target-{name}-{state:?}");
+            let (c, _) = enter(&test_fmu, &tag, state);
+            assert_eq!(set_real(&test_fmu, c, name, 2.0), ERROR, "{tag}");
+            assert!(
+                logged(&tag)
+                    .iter()
+                    .any(|m| m.contains(&format!("{name} (")) && m.contains("cannot be set")),
+                "{tag}: {:?}",
+                logged(&tag)
+            );
+            // SAFETY: live instance, freed once.
+            unsafe { test_fmu.lib.fmi2FreeInstance(c) };
+        }
+    }
     // A multi-value set with one bad entry writes none of them.
     let c = host.instantiate("target-partial");
     let (vrs, values) = ([host.vr("M"), host.vr("L")], [30.0, -1.0]);
@@ -752,4 +771,189 @@ fn freed_and_foreign_fmu_states_are_refused_and_a_second_free_is_ignored() {
         lib.fmi2FreeInstance(a);
         lib.fmi2FreeInstance(a);
     }
+}
+
+#[test]
+fn null_everywhere_is_an_error_never_a_crash() {
+    use fmi::fmi2::binding::Fmi2Binding;
+    type Call = fn(&Fmi2Binding, fmi2Component) -> fmi2Status;
+    // Every instance function with a NULL component (valid other arguments).
+    // SAFETY (every entry): the FMU must refuse the NULL component before any read.
+    let on_null: [(&str, Call); 40] = unsafe {
+        [
+            ("fmi2SetDebugLogging", |l, c| {
+                l.fmi2SetDebugLogging(c, 1, 0, null())
+            }),
+            ("fmi2SetupExperiment", |l, c| {
+                l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+            }),
+            ("fmi2EnterInitializationMode", |l, c| {
+                l.fmi2EnterInitializationMode(c)
+            }),
+            ("fmi2ExitInitializationMode", |l, c| {
+                l.fmi2ExitInitializationMode(c)
+            }),
+            ("fmi2Terminate", |l, c| l.fmi2Terminate(c)),
+            ("fmi2Reset", |l, c| l.fmi2Reset(c)),
+            ("fmi2GetReal", |l, c| l.fmi2GetReal(c, &0, 1, &mut 0.0)),
+            ("fmi2GetInteger", |l, c| l.fmi2GetInteger(c, &0, 1, &mut 0)),
+            ("fmi2GetBoolean", |l, c| l.fmi2GetBoolean(c, &0, 1, &mut 0)),
+            ("fmi2GetString", |l, c| {
+                l.fmi2GetString(c, &0, 1, &mut null())
+            }),
+            ("fmi2SetReal", |l, c| l.fmi2SetReal(c, &0, 1, &1.0)),
+            ("fmi2SetInteger", |l, c| l.fmi2SetInteger(c, &0, 1, &1)),
+            ("fmi2SetBoolean", |l, c| l.fmi2SetBoolean(c, &0, 1, &1)),
+            ("fmi2SetString", |l, c| {
+                l.fmi2SetString(c, &0, 1, &c"x".as_ptr())
+            }),
+            ("fmi2GetFMUstate", |l, c| {
+                l.fmi2GetFMUstate(c, &mut null_mut())
+            }),
+            ("fmi2SetFMUstate", |l, c| l.fmi2SetFMUstate(c, null_mut())),
+            ("fmi2FreeFMUstate", |l, c| {
+                l.fmi2FreeFMUstate(c, &mut null_mut())
+            }),
+            ("fmi2SerializedFMUstateSize", |l, c| {
+                l.fmi2SerializedFMUstateSize(c, null_mut(), &mut 0)
+            }),
+            ("fmi2SerializeFMUstate", |l, c| {
+                l.fmi2SerializeFMUstate(c, null_mut(), [0; 8].as_mut_ptr(), 8)
+            }),
+            ("fmi2DeSerializeFMUstate", |l, c| {
+                l.fmi2DeSerializeFMUstate(c, [0; 8].as_ptr(), 8, &mut null_mut())
+            }),
+            ("fmi2GetDirectionalDerivative", |l, c| {
+                l.fmi2GetDirectionalDerivative(c, &0, 1, &0, 1, &1.0, &mut 0.0)
+            }),
+            ("fmi2SetRealInputDerivatives", |l, c| {
+                l.fmi2SetRealInputDerivatives(c, &0, 1, &1, &0.0)
+            }),
+            ("fmi2GetRealOutputDerivatives", |l, c| {
+                l.fmi2GetRealOutputDerivatives(c, &0, 1, &1, &mut 0.0)
+            }),
+            ("fmi2DoStep", |l, c| l.fmi2DoStep(c, 0.0, H, 1)),
+            ("fmi2CancelStep", |l, c| l.fmi2CancelStep(c)),
+            ("fmi2GetStatus", |l, c| l.fmi2GetStatus(c, 0, &mut 0)),
+            ("fmi2GetRealStatus", |l, c| {
+                l.fmi2GetRealStatus(c, 2, &mut 0.0)
+            }),
+            ("fmi2GetIntegerStatus", |l, c| {
+                l.fmi2GetIntegerStatus(c, 0, &mut 0)
+            }),
+            ("fmi2GetBooleanStatus", |l, c| {
+                l.fmi2GetBooleanStatus(c, 3, &mut 0)
+            }),
+            ("fmi2GetStringStatus", |l, c| {
+                l.fmi2GetStringStatus(c, 1, &mut null())
+            }),
+            ("fmi2EnterEventMode", |l, c| l.fmi2EnterEventMode(c)),
+            ("fmi2NewDiscreteStates", |l, c| {
+                l.fmi2NewDiscreteStates(c, &mut binding::fmi2EventInfo::default())
+            }),
+            ("fmi2EnterContinuousTimeMode", |l, c| {
+                l.fmi2EnterContinuousTimeMode(c)
+            }),
+            ("fmi2CompletedIntegratorStep", |l, c| {
+                l.fmi2CompletedIntegratorStep(c, 1, &mut 0, &mut 0)
+            }),
+            ("fmi2SetTime", |l, c| l.fmi2SetTime(c, 0.0)),
+            ("fmi2SetContinuousStates", |l, c| {
+                l.fmi2SetContinuousStates(c, [0.0; 4].as_ptr(), 4)
+            }),
+            ("fmi2GetDerivatives", |l, c| {
+                l.fmi2GetDerivatives(c, [0.0; 4].as_mut_ptr(), 4)
+            }),
+            ("fmi2GetEventIndicators", |l, c| {
+                l.fmi2GetEventIndicators(c, [0.0; 4].as_mut_ptr(), 0)
+            }),
+            ("fmi2GetContinuousStates", |l, c| {
+                l.fmi2GetContinuousStates(c, [0.0; 4].as_mut_ptr(), 4)
+            }),
+            ("fmi2GetNominalsOfContinuousStates", |l, c| {
+                l.fmi2GetNominalsOfContinuousStates(c, [0.0; 4].as_mut_ptr(), 4)
+            }),
+        ]
+    };
+    // Every array or pointer argument NULL with n > 0, on a live instance in a state
+    // where the call is allowed (step complete).
+    // SAFETY (every entry): the FMU must refuse the NULL pointer before any read.
+    let null_args: [(&str, Call); 17] = unsafe {
+        [
+            ("categories", |l, c| l.fmi2SetDebugLogging(c, 1, 2, null())),
+            ("GetReal vr", |l, c| {
+                l.fmi2GetReal(c, null(), 2, [0.0; 2].as_mut_ptr())
+            }),
+            ("GetReal value", |l, c| {
+                l.fmi2GetReal(c, [20, 21].as_ptr(), 2, null_mut())
+            }),
+            ("GetInteger vr", |l, c| {
+                l.fmi2GetInteger(c, null(), 1, &mut 0)
+            }),
+            ("GetInteger value", |l, c| {
+                l.fmi2GetInteger(c, &4, 1, null_mut())
+            }),
+            ("GetBoolean vr", |l, c| {
+                l.fmi2GetBoolean(c, null(), 1, &mut 0)
+            }),
+            ("GetString vr", |l, c| {
+                l.fmi2GetString(c, null(), 1, &mut null())
+            }),
+            ("SetReal vr", |l, c| l.fmi2SetReal(c, null(), 1, &1.0)),
+            ("SetReal value", |l, c| l.fmi2SetReal(c, &10, 1, null())),
+            ("SetInteger vr", |l, c| l.fmi2SetInteger(c, null(), 1, &1)),
+            ("SetBoolean vr", |l, c| l.fmi2SetBoolean(c, null(), 1, &1)),
+            ("SetString vr", |l, c| {
+                l.fmi2SetString(c, null(), 1, &c"x".as_ptr())
+            }),
+            ("GetFMUstate pointer", |l, c| {
+                l.fmi2GetFMUstate(c, null_mut())
+            }),
+            ("SerializedFMUstateSize size", |l, c| {
+                let mut s = null_mut();
+                assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
+                l.fmi2SerializedFMUstateSize(c, s, null_mut())
+            }),
+            ("SerializeFMUstate bytes", |l, c| {
+                let mut s = null_mut();
+                assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
+                let mut size = 0;
+                assert_eq!(l.fmi2SerializedFMUstateSize(c, s, &mut size), OK);
+                l.fmi2SerializeFMUstate(c, s, null_mut(), size)
+            }),
+            ("DeSerializeFMUstate bytes", |l, c| {
+                l.fmi2DeSerializeFMUstate(c, null(), 64, &mut null_mut())
+            }),
+            ("GetRealStatus value", |l, c| {
+                l.fmi2GetRealStatus(c, 2, null_mut())
+            }),
+        ]
+    };
+    let host = Host::new("fmu_plant");
+    for (function, call) in on_null {
+        assert_eq!(
+            call(&host.lib, null_mut()),
+            ERROR,
+            "{function} with a NULL component"
+        );
+    }
+    // SAFETY: NULL is ignored by fmi2FreeInstance (§2.1.5).
+    unsafe { host.lib.fmi2FreeInstance(null_mut()) };
+    for (what, call) in null_args {
+        let tag = format!("null-{what}");
+        let (c, _) = enter(&host, &tag, St::StepComplete);
+        assert_eq!(call(&host.lib, c), ERROR, "{what}");
+        assert!(
+            logged(&tag).iter().any(|m| m.contains("is NULL")),
+            "{what}: {:?}",
+            logged(&tag)
+        );
+        // SAFETY: live instance, freed once (with any FMU state it still holds).
+        unsafe { host.lib.fmi2FreeInstance(c) };
+    }
+    println!(
+        "null: {} functions refuse a NULL component, {} NULL pointer arguments refused",
+        on_null.len() + 1,
+        null_args.len()
+    );
 }

@@ -7,16 +7,11 @@
 use crane_fmu_tests::host::{ERROR, Host, OK, logged};
 use std::ptr::null_mut;
 
-fn panic_fmu() -> Host {
-    let path = crane_fmu_tests::fmu_dir().join("../fmu-test/fmu_panic.fmu");
-    Host::from_path(&path, "fmu_panic")
-}
-
 const H: f64 = 1e-3;
 
 #[test]
 fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
-    let host = panic_fmu();
+    let host = Host::panic_fmu();
     let lib = &host.lib;
     let trigger = host.vr("trigger");
     let y = host.vr("y");

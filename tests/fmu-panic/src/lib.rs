@@ -15,9 +15,11 @@
 //! | [`PANIC_IN_SET`] | `fmi2SetReal` of this value itself |
 //! | [`PANIC_IN_SERIALIZE`] | `fmi2SerializedFMUstateSize` / `fmi2SerializeFMUstate` |
 //!
-//! Any other value: `y` counts the steps.
+//! Any other value: `y` counts the steps. The FMU also has a constant `k` and a
+//! calculated parameter `twice_trigger`, which the shipped FMUs lack, for the tests that
+//! setting either is refused.
 
-use fmi2_export::table::{Causality, ModelInfo, Type, Value, Variability, Variable};
+use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
 use fmi2_export::{Model, real_output};
 
 /// `trigger` value that makes `fmi2DoStep` panic.
@@ -38,7 +40,7 @@ pub struct PanicFmu {
     steps: f64,
 }
 
-static VARIABLES: [Variable<PanicFmu>; 2] = [
+static VARIABLES: [Variable<PanicFmu>; 4] = [
     Variable {
         vr: 0,
         name: "trigger",
@@ -63,6 +65,38 @@ static VARIABLES: [Variable<PanicFmu>; 2] = [
         assert!(m.trigger != PANIC_IN_GET, "test panic in fmi2GetReal");
         m.steps
     }),
+    // A constant and a calculated parameter, which the shipped FMUs do not have, so that
+    // the conformance suite can show both are refused by fmi2SetReal.
+    Variable {
+        vr: 2,
+        name: "k",
+        description: "A constant",
+        causality: Causality::Local,
+        variability: Variability::Constant,
+        initial: Some(Initial::Exact),
+        ty: Type::Real {
+            unit: None,
+            min: None,
+            max: None,
+        },
+        get: |_| Value::Real(1.0),
+        set: None,
+    },
+    Variable {
+        vr: 3,
+        name: "twice_trigger",
+        description: "A calculated parameter: 2 trigger",
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Calculated),
+        ty: Type::Real {
+            unit: None,
+            min: None,
+            max: None,
+        },
+        get: |m| Value::Real(2.0 * m.trigger),
+        set: None,
+    },
 ];
 
 impl Model for PanicFmu {
