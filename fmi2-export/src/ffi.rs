@@ -253,6 +253,13 @@ unsafe fn guard<M: Model>(
     }
 }
 
+fn null_array(what: &str, n: usize) -> String {
+    match n {
+        1 => format!("{what} is NULL"),
+        _ => format!("{what} is NULL with {n} elements"),
+    }
+}
+
 /// A slice from a C array, refusing a null pointer with `n > 0`.
 ///
 /// # Safety
@@ -261,7 +268,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], S
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
-        Err(format!("{what} is NULL with {n} elements"))
+        Err(null_array(what, n))
     } else {
         // SAFETY: non-null and, by the caller's contract, `n` valid elements.
         Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
@@ -276,7 +283,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut 
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
-        Err(format!("{what} is NULL with {n} elements"))
+        Err(null_array(what, n))
     } else {
         // SAFETY: non-null and, by the caller's contract, `n` valid writable elements.
         Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
