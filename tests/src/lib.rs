@@ -4,6 +4,8 @@
 //! plant's parameters, and couples the two by Gauss–Seidel (controller first) or Jacobi,
 //! the same two couplings as `crane::runner`.
 
+pub mod c_floor;
+
 use crane::paper::{Case, Method};
 use crane::plant::DisturbanceModel;
 use crane::runner::Coupling;
