@@ -116,7 +116,28 @@ pub struct Run {
     pub end: [f64; 5],
 }
 
-/// Runs `case` with `method` for `steps` steps of `h` through the two FMUs.
+/// The two packaged FMUs, imported once (unpacked, `modelDescription.xml` read): a
+/// master that runs many closed loops instantiates them again for each.
+#[derive(Debug)]
+pub struct Fmus {
+    /// `fmu_plant.fmu`.
+    pub plant: Fmi2Import,
+    /// `fmu_controller.fmu`.
+    pub controller: Fmi2Import,
+}
+
+impl Fmus {
+    /// Imports both from [`fmu_dir`].
+    pub fn import() -> Self {
+        Self {
+            plant: import("fmu_plant"),
+            controller: import("fmu_controller"),
+        }
+    }
+}
+
+/// Runs `case` with `method` for `steps` steps of `h` through the two FMUs, imported
+/// for this run.
 pub fn closed_loop(
     case: Case,
     method: Method,
@@ -124,7 +145,19 @@ pub fn closed_loop(
     h: f64,
     steps: usize,
 ) -> Result<Run, String> {
-    let (plant_fmu, controller_fmu) = (import("fmu_plant"), import("fmu_controller"));
+    closed_loop_with(&Fmus::import(), case, method, coupling, h, steps)
+}
+
+/// As [`closed_loop`], on FMUs already imported: instantiates both, runs, frees them.
+pub fn closed_loop_with(
+    fmus: &Fmus,
+    case: Case,
+    method: Method,
+    coupling: Coupling,
+    h: f64,
+    steps: usize,
+) -> Result<Run, String> {
+    let (plant_fmu, controller_fmu) = (&fmus.plant, &fmus.controller);
     let mut plant = check(
         "instantiate plant",
         plant_fmu.instantiate_cs("plant", false, true),
@@ -134,9 +167,9 @@ pub fn closed_loop(
         controller_fmu.instantiate_cs("controller", false, true),
     )?;
     configure(
-        &plant_fmu,
+        plant_fmu,
         &mut plant,
-        &controller_fmu,
+        controller_fmu,
         &mut controller,
         case,
         method,
@@ -145,12 +178,12 @@ pub fn closed_loop(
     initialise(&mut plant, t_end)?;
     initialise(&mut controller, t_end)?;
 
-    let y_out: Vec<u32> = PLANT_OUTPUTS.iter().map(|n| vr(&plant_fmu, n)).collect();
+    let y_out: Vec<u32> = PLANT_OUTPUTS.iter().map(|n| vr(plant_fmu, n)).collect();
     let u_in: Vec<u32> = PLANT_OUTPUTS
         .iter()
-        .map(|n| vr(&controller_fmu, n))
+        .map(|n| vr(controller_fmu, n))
         .collect();
-    let (force_out, force_in) = ([vr(&controller_fmu, "F")], [vr(&plant_fmu, "F")]);
+    let (force_out, force_in) = ([vr(controller_fmu, "F")], [vr(plant_fmu, "F")]);
     let mut samples = Vec::with_capacity(steps);
     let (mut y, mut force) = ([0.0; 5], [0.0]);
     for k in 0..steps {
