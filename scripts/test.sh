@@ -38,6 +38,9 @@ step "package the FMUs, write the reference runner's results"
 scripts/package.sh
 cargo run --quiet --release -p crane --bin reference -- target/reference
 
+step "HIL latency, briefly (10^4 steps through both FMUs' C ABI)"
+cargo run --quiet --release -p crane-fmu-tests --bin hil-latency -- --steps 10000
+
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 

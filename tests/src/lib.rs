@@ -57,8 +57,8 @@ fn check<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, String
     r.map_err(|e| format!("{what}: {e:?}"))
 }
 
-fn initialise(instance: &mut InstanceCS, t_end: f64) -> Result<(), String> {
-    check("setup", instance.setup_experiment(None, 0.0, Some(t_end)))?;
+fn initialise(instance: &mut InstanceCS, t_end: Option<f64>) -> Result<(), String> {
+    check("setup", instance.setup_experiment(None, 0.0, t_end))?;
     check("enter init", Common::enter_initialization_mode(instance))?;
     check("exit init", Common::exit_initialization_mode(instance))?;
     Ok(())
@@ -148,6 +148,63 @@ pub fn closed_loop(
     closed_loop_with(&Fmus::import(), case, method, coupling, h, steps)
 }
 
+/// The two FMUs instantiated, configured for a load case and a method, initialised,
+/// with the value references of the coupling.
+#[derive(Debug)]
+pub struct Coupled {
+    /// The plant instance.
+    pub plant: InstanceCS,
+    /// The controller instance.
+    pub controller: InstanceCS,
+    /// The plant's `x, v, theta, omega, F_applied`.
+    pub y_out: [u32; 5],
+    /// The controller's inputs of the same names.
+    pub u_in: [u32; 5],
+    /// The controller's `F`.
+    pub force_out: [u32; 1],
+    /// The plant's `F`.
+    pub force_in: [u32; 1],
+}
+
+impl Coupled {
+    /// Instantiates both FMUs of `fmus`, sets the parameters of `case` and `method` and
+    /// initialises them at `t = 0` with the stop time `t_end` [s] (`None`: open end).
+    pub fn new(
+        fmus: &Fmus,
+        case: Case,
+        method: Method,
+        t_end: Option<f64>,
+    ) -> Result<Self, String> {
+        let (plant_fmu, controller_fmu) = (&fmus.plant, &fmus.controller);
+        let mut plant = check(
+            "instantiate plant",
+            plant_fmu.instantiate_cs("plant", false, true),
+        )?;
+        let mut controller = check(
+            "instantiate controller",
+            controller_fmu.instantiate_cs("controller", false, true),
+        )?;
+        configure(
+            plant_fmu,
+            &mut plant,
+            controller_fmu,
+            &mut controller,
+            case,
+            method,
+        )?;
+        initialise(&mut plant, t_end)?;
+        initialise(&mut controller, t_end)?;
+        Ok(Self {
+            plant,
+            controller,
+            y_out: PLANT_OUTPUTS.map(|n| vr(plant_fmu, n)),
+            u_in: PLANT_OUTPUTS.map(|n| vr(controller_fmu, n)),
+            force_out: [vr(controller_fmu, "F")],
+            force_in: [vr(plant_fmu, "F")],
+        })
+    }
+}
+
 /// As [`closed_loop`], on FMUs already imported: instantiates both, runs, frees them.
 pub fn closed_loop_with(
     fmus: &Fmus,
@@ -157,33 +214,14 @@ pub fn closed_loop_with(
     h: f64,
     steps: usize,
 ) -> Result<Run, String> {
-    let (plant_fmu, controller_fmu) = (&fmus.plant, &fmus.controller);
-    let mut plant = check(
-        "instantiate plant",
-        plant_fmu.instantiate_cs("plant", false, true),
-    )?;
-    let mut controller = check(
-        "instantiate controller",
-        controller_fmu.instantiate_cs("controller", false, true),
-    )?;
-    configure(
-        plant_fmu,
-        &mut plant,
-        controller_fmu,
-        &mut controller,
-        case,
-        method,
-    )?;
-    let t_end = steps as f64 * h;
-    initialise(&mut plant, t_end)?;
-    initialise(&mut controller, t_end)?;
-
-    let y_out: Vec<u32> = PLANT_OUTPUTS.iter().map(|n| vr(plant_fmu, n)).collect();
-    let u_in: Vec<u32> = PLANT_OUTPUTS
-        .iter()
-        .map(|n| vr(controller_fmu, n))
-        .collect();
-    let (force_out, force_in) = ([vr(controller_fmu, "F")], [vr(plant_fmu, "F")]);
+    let Coupled {
+        mut plant,
+        mut controller,
+        y_out,
+        u_in,
+        force_out,
+        force_in,
+    } = Coupled::new(fmus, case, method, Some(steps as f64 * h))?;
     let mut samples = Vec::with_capacity(steps);
     let (mut y, mut force) = ([0.0; 5], [0.0]);
     for k in 0..steps {
