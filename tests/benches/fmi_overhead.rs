@@ -1,6 +1,8 @@
 //! The cost of one `fmi2DoStep` through the C ABI of the packaged FMUs (loaded with the
 //! `fmi` importer) against the same step called directly in Rust, side by side in one
-//! run: the controller (TDE-SMC, ϵ = 4) and the plant (1 ms, 10 RK4 sub-steps).
+//! run: the controller (TDE-SMC, ϵ = 4) and the plant (1 ms, 10 RK4 sub-steps). Group
+//! `exchange`: the four `fmi2GetReal`/`fmi2SetReal` calls of one Gauss–Seidel step of
+//! the native master (plant outputs, controller inputs, controller `F`, plant `F`).
 //!
 //! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi_overhead`
 
@@ -72,6 +74,29 @@ fn overhead(c: &mut Criterion) {
     let mut direct = Plant::new(Case::Nominal.plant()).unwrap();
     group.bench_function("plant direct", |b| {
         b.iter(|| direct.step(black_box(5.0), H).unwrap())
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("exchange");
+    let y_out = ["x", "v", "theta", "omega", "F_applied"].map(|n| vr(&plant_fmu, n));
+    let mut y5 = [0.0; 5];
+    group.bench_function("plant get 5 outputs", |b| {
+        b.iter(|| plant.get_real(&y_out, black_box(&mut y5)).unwrap())
+    });
+    group.bench_function("controller set 5 inputs", |b| {
+        b.iter(|| controller.set_real(&inputs, black_box(&y5)).unwrap())
+    });
+    let (force_out, mut force) = ([vr(&controller_fmu, "F")], [0.0]);
+    group.bench_function("controller get F", |b| {
+        b.iter(|| {
+            controller
+                .get_real(&force_out, black_box(&mut force))
+                .unwrap()
+        })
+    });
+    let force_in = [vr(&plant_fmu, "F")];
+    group.bench_function("plant set F", |b| {
+        b.iter(|| plant.set_real(&force_in, black_box(&[5.0])).unwrap())
     });
     group.finish();
 }
