@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Every benchmark and measurement of docs/performance.md in one go, for re-measuring on
+# a quiet machine: the machine, the core closed loop (criterion), fmi2DoStep through
+# the C ABI vs direct Rust and the get/set calls (criterion), the plant step vs the C
+# floor (criterion), one 20 s closed loop through every master (Python, one run), the
+# fmpy master vs its stubbed loop, the HIL latency percentiles over 10^6 steps and the
+# cost growth with sub-steps and instances. Takes about five minutes.
+# Usage: scripts/bench.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+# Criterion's progress lines out, its results in.
+results() { grep -vE '^(Benchmarking|Found [0-9]+ outliers|  [0-9]+ \([0-9.]+%\) (low|high) (mild|severe)|Gnuplot not found)'; }
+# The medians of a criterion group (criterion prints its mean estimates) as a table.
+medians() { "$PY" tests/python/criterion_medians.py "$@"; echo; }
+
+PY=$(scripts/python-env.sh)
+scripts/package.sh
+cargo build --quiet --release -p crane-fmu-tests --bins
+
+step "machine"
+echo "nproc: $(nproc)"
+lscpu | grep 'Model name'
+uptime
+
+step "core closed loop: cargo bench -p crane --bench closed_loop"
+cargo bench --quiet -p crane --bench closed_loop 2>&1 | results
+medians closed_loop_20s
+medians floor_800k_sincos
+medians plant_step_1ms_10_substeps
+
+step "fmi2DoStep via FMI vs direct, get/set: cargo bench -p crane-fmu-tests --bench fmi_overhead"
+cargo bench --quiet -p crane-fmu-tests --bench fmi_overhead 2>&1 | results
+medians doStep
+medians exchange
+
+step "plant step vs the C floor: cargo bench -p crane-fmu-tests --bench c_floor"
+cargo bench --quiet -p crane-fmu-tests --bench c_floor 2>&1 | results
+medians plant_step_1ms "C rk4 step (10 substeps)"
+
+step "one 20 s closed loop through every master: tests/python/bench_closed_loop.py"
+"$PY" tests/python/bench_closed_loop.py
+
+step "fmpy master vs the same loop stubbed: tests/python/bench_master.py"
+"$PY" tests/python/bench_master.py
+
+step "HIL latency over 10^6 steps: target/release/hil-latency"
+target/release/hil-latency
+
+step "cost growth with sub-steps and instances: target/release/fmi-scaling"
+target/release/fmi-scaling
