@@ -93,7 +93,9 @@ impl CraneParams {
             cable_length: l,
             gravity: g,
         } = *self;
-        let (sin, cos) = s.theta.sin_cos();
+        // One call for both (pure Rust, inlined): `f64::sin_cos` calls the C library's
+        // `sin` and `cos` one after the other, a third of the plant step's instructions.
+        let (sin, cos) = libm::sincos(s.theta);
         // The reciprocals do not depend on the state: the CPU computes them while the
         // sine and cosine are evaluated, off the critical path of the RK4 stages.
         let (inv_l, inv_ml) = (1.0 / l, 1.0 / (m * l));

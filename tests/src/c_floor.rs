@@ -1,7 +1,9 @@
 //! The compute floor of the plant step: `benches/c/crane_rk4.c`, the same RK4 of the
 //! same crane equations as `crane::plant` (no disturbance model) in plain C, compiled
 //! with -O2 by `build.rs`. Benchmarked against the plant FMU in `benches/c_floor.rs`;
-//! the test below checks that both compute the same numbers.
+//! the test below checks that both compute the same states (to 1e-12: GCC turns the
+//! C's `sin` and `cos` into one call of the C library's `sincos`, the plant calls the
+//! `libm` crate's `sincos`, and the two may differ in the last bit).
 
 use crane::plant::{CraneParams, State};
 

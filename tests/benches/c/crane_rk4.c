@@ -1,7 +1,9 @@
 /* The compute floor of the plant FMU's step: the crane of crane/src/plant.rs
  * (Plant::step with DisturbanceModel::None) written in plain C, the same equations
  * in the same order of operations, so that the Rust plant and this function compute
- * the same numbers (a test in tests/src/c_floor.rs checks it).
+ * the same numbers (a test in tests/src/c_floor.rs checks it, to 1e-12: GCC merges
+ * sin and cos into one call of the C library's sincos, the plant calls the libm
+ * crate's, and the two may differ in the last bit).
  *
  *   x_dd     = [F + d1 + m sin(theta) (L omega^2 + g cos(theta)) - cos(theta) d2 / L]
  *              / (M + m sin^2(theta))
