@@ -4,7 +4,8 @@
 # the C ABI vs direct Rust and the get/set calls (criterion), the plant step vs the C
 # floor (criterion), one 20 s closed loop through every master (Python, one run), the
 # fmpy master vs its stubbed loop, the HIL latency percentiles over 10^6 steps and the
-# cost growth with sub-steps and instances. Takes about five minutes.
+# cost growth with sub-steps and instances, and the instruction counts of the core
+# and the native closed loop (callgrind). Takes about six minutes.
 # Usage: scripts/bench.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -50,3 +51,19 @@ target/release/hil-latency
 
 step "cost growth with sub-steps and instances: target/release/fmi-scaling"
 target/release/fmi-scaling
+
+step "instructions per closed loop (callgrind, deterministic; a warm-up run and one timed run each)"
+if command -v valgrind >/dev/null; then
+  cg=$(mktemp -d)
+  for mode in core native; do
+    valgrind --tool=callgrind --callgrind-out-file="$cg/$mode.out" \
+      target/release/bench-closed-loop "$mode" --reps 1 >/dev/null 2>&1
+    echo "-- $mode"
+    callgrind_annotate --inclusive=yes "$cg/$mode.out" 2>/dev/null |
+      grep -E '(crane::runner::run|closed_loop_with|Plant::step|fmi2SetReal|fmi2GetReal|fmi2DoStep|Model>::do_step) \[' |
+      grep -vE 'fmi_sys' | cut -c1-120
+  done
+  rm -rf "$cg"
+else
+  echo "valgrind not installed: skipped"
+fi
