@@ -25,6 +25,7 @@ struct CState {
     omega: f64,
 }
 
+// The signature of `crane_rk4_step` in `benches/c/crane_rk4.c`, linked by `build.rs`.
 unsafe extern "C" {
     fn crane_rk4_step(
         p: *const CParams,
