@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds both FMUs in release and packs them: target/fmu/fmu_plant.fmu and
+# Builds both FMUs (profile `ship`: release with fat LTO) and packs them: target/fmu/fmu_plant.fmu and
 # target/fmu/fmu_controller.fmu (modelDescription.xml, binaries/linux64/<id>.so,
 # documentation/index.html). Packing twice gives byte-identical files. Also packs the
 # test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
@@ -7,11 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo build --release -p fmu-plant -p fmu-controller -p fmu-panic
+cargo build --profile ship -p fmu-plant -p fmu-controller -p fmu-panic
 mkdir -p target/fmu target/fmu-test
 for triple in fmu_plant:pack_plant:fmu fmu_controller:pack_controller:fmu fmu_panic:pack_panic:fmu-test; do
   IFS=: read -r id example dir <<<"$triple"
-  so="target/release/lib${id}.so"
+  so="target/ship/lib${id}.so"
   # The .so must need nothing beyond the C runtime.
   extra=$(ldd "$so" | awk '{print $1}' | grep -vE '^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|/lib64/ld-linux-x86-64\.so\.2)$' || true)
   if [ -n "$extra" ]; then

@@ -164,11 +164,18 @@ const ERROR_CATEGORY: usize = 0;
 const CALL_CATEGORY: usize = 2;
 
 impl<M> Component<M> {
+    /// Logs `message` if its category is enabled (the check inlined: `logCalls` is
+    /// asked on every call).
+    #[inline]
     fn log(&self, status: Fmi2Status, category: usize, message: &str) {
         let enabled = category == ERROR_CATEGORY || (self.logging_on && self.categories[category]);
-        if !enabled {
-            return;
+        if enabled {
+            self.emit(status, category, message);
         }
+    }
+
+    #[cold]
+    fn emit(&self, status: Fmi2Status, category: usize, message: &str) {
         let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
         let category = CString::new(crate::LOG_CATEGORIES[category].0).unwrap_or_default();
         // SAFETY: the logger was checked non-null at instantiation and the host keeps it
@@ -195,8 +202,9 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Silences this library's panic hook (its own copy of std): a panic is reported
-/// through the host's logger by [`guard`], never printed to stderr.
+/// Silences this library's panic hook (its own copy of std in the `cdylib`): a panic
+/// is reported through the host's logger by [`guard`], never printed to stderr. (A Rust
+/// test that links a model crate's `rlib` shares the hook and may restore it.)
 fn silence_panics() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));
@@ -548,7 +556,7 @@ pub unsafe fn get<M: Model, T>(
     nvr: usize,
     values: *mut T,
     kind: Value,
-    read: fn(Value) -> T,
+    read: impl Fn(Value) -> T,
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
@@ -563,8 +571,7 @@ pub unsafe fn get<M: Model, T>(
     }
 }
 
-/// `fmi2Set{Real,Integer,Boolean}`: all values are checked before any is written, so a
-/// refused call changes nothing.
+/// `fmi2Set{Real,Integer,Boolean}` (all values are checked before any is written).
 ///
 /// # Safety
 /// `c` is null or a live component of model `M`; the arrays hold `nvr` elements.
@@ -574,24 +581,14 @@ pub unsafe fn set<M: Model, T: Copy>(
     vr: *const Fmi2ValueReference,
     nvr: usize,
     values: *const T,
-    wrap: fn(T) -> Value,
+    wrap: impl Fn(T) -> Value,
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guard::<M>(c, Call::Set, name, |comp| {
             let vr = slice(vr, nvr, "vr")?;
             let values = slice(values, nvr, "value")?;
-            let mut trial = comp.instance.sim.model.clone();
-            std::mem::swap(&mut trial, &mut comp.instance.sim.model);
-            let result = vr
-                .iter()
-                .zip(values)
-                .try_for_each(|(v, value)| comp.instance.set(*v, wrap(*value)));
-            if result.is_err() {
-                // Restore the model as it was before the call.
-                std::mem::swap(&mut trial, &mut comp.instance.sim.model);
-            }
-            result.map(|()| FMI2_OK)
+            comp.instance.set(vr, |i| wrap(values[i])).map(|()| FMI2_OK)
         })
     }
 }

@@ -104,7 +104,12 @@ pub struct Snapshot<M> {
 pub struct Instance<M> {
     /// Everything `fmi2GetFMUstate` captures.
     pub sim: Snapshot<M>,
+    /// `rows[vr]`: the table row of value reference `vr` (`NO_ROW` if none), so that
+    /// every `fmi2Get*`/`fmi2Set*` finds its variable in one step.
+    rows: Box<[u16]>,
 }
+
+const NO_ROW: u16 = u16::MAX;
 
 /// Relative tolerance on `currentCommunicationPoint` and on the stop time.
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -112,13 +117,28 @@ const TIME_TOLERANCE: f64 = 1e-9;
 impl<M: Model> Instance<M> {
     /// A fresh instance with the start values.
     pub fn new() -> Self {
+        let variables = M::variables();
+        let len = variables
+            .iter()
+            .map(|v| v.vr as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut rows = vec![NO_ROW; len].into_boxed_slice();
+        for (row, v) in variables.iter().enumerate() {
+            rows[v.vr as usize] = row as u16;
+        }
         Self {
-            sim: Snapshot {
-                model: M::default(),
-                state: State::Instantiated,
-                time: 0.0,
-                stop_time: None,
-            },
+            sim: Self::start(),
+            rows,
+        }
+    }
+
+    fn start() -> Snapshot<M> {
+        Snapshot {
+            model: M::default(),
+            state: State::Instantiated,
+            time: 0.0,
+            stop_time: None,
         }
     }
 
@@ -159,14 +179,17 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to `instantiated` with the start values.
     pub fn reset(&mut self) {
-        *self = Self::new();
+        self.sim = Self::start();
     }
 
+    /// The variable of `vr` if it has the type of `kind`.
+    #[inline]
     fn variable(&self, vr: u32, kind: Value) -> Result<&'static Variable<M>, String> {
-        M::variables()
-            .iter()
-            .find(|v| v.vr == vr && same_type(v, kind))
-            .ok_or_else(|| format!("unknown value reference {vr} for this type"))
+        self.rows
+            .get(vr as usize)
+            .and_then(|&row| M::variables().get(usize::from(row)))
+            .filter(|v| same_type(v, kind))
+            .ok_or_else(|| unknown(vr))
     }
 
     /// `fmi2Get*` of one value of the kind of `kind`.
@@ -175,36 +198,52 @@ impl<M: Model> Instance<M> {
         Ok((v.get)(&self.sim.model))
     }
 
-    /// `fmi2Set*` of one value, with the standard's per-variable rules and the range check.
-    pub fn set(&mut self, vr: u32, value: Value) -> Result<(), String> {
+    /// Whether `value` may be written to `vr` now: the standard's per-variable rules
+    /// for the current state, then the range check.
+    fn check_set(&self, vr: u32, value: Value) -> Result<(), String> {
         let v = self.variable(vr, value)?;
         let non_constant = v.variability != Variability::Constant;
-        let allowed = match self.sim.state {
-            State::Instantiated => {
-                non_constant && matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+        let allowed = v.set.is_some()
+            && match self.sim.state {
+                State::Instantiated => {
+                    non_constant && matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+                }
+                State::InitializationMode => {
+                    (non_constant && v.initial == Some(Initial::Exact))
+                        || v.causality == Causality::Input
+                }
+                State::StepComplete => {
+                    v.causality == Causality::Input
+                        || (v.causality == Causality::Parameter
+                            && v.variability == Variability::Tunable)
+                }
+                State::Terminated | State::Error => false,
+            };
+        if !allowed {
+            return Err(self.not_settable(v));
+        }
+        v.check(value)
+    }
+
+    #[cold]
+    fn not_settable(&self, v: &Variable<M>) -> String {
+        format!(
+            "{} ({:?}, {:?}) cannot be set in state {:?}",
+            v.name, v.causality, v.variability, self.sim.state
+        )
+    }
+
+    /// `fmi2Set*` of `value(i)` to `vrs[i]`: every value is checked before any is
+    /// written, so a refused call changes nothing.
+    pub fn set(&mut self, vrs: &[u32], value: impl Fn(usize) -> Value) -> Result<(), String> {
+        for (i, &vr) in vrs.iter().enumerate() {
+            self.check_set(vr, value(i))?;
+        }
+        for (i, &vr) in vrs.iter().enumerate() {
+            if let Some(set) = self.variable(vr, value(i))?.set {
+                set(&mut self.sim.model, value(i));
             }
-            State::InitializationMode => {
-                (non_constant && v.initial == Some(Initial::Exact))
-                    || v.causality == Causality::Input
-            }
-            State::StepComplete => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter
-                        && v.variability == Variability::Tunable)
-            }
-            State::Terminated | State::Error => false,
-        };
-        let set = match v.set {
-            Some(set) if allowed => set,
-            _ => {
-                return Err(format!(
-                    "{} ({:?}, {:?}) cannot be set in state {:?}",
-                    v.name, v.causality, v.variability, self.sim.state
-                ));
-            }
-        };
-        v.check(value)?;
-        set(&mut self.sim.model, value);
+        }
         Ok(())
     }
 
@@ -240,6 +279,11 @@ impl<M: Model> Default for Instance<M> {
     fn default() -> Self {
         Self::new()
     }
+}
+
+#[cold]
+fn unknown(vr: u32) -> String {
+    format!("unknown value reference {vr} for this type")
 }
 
 fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {

@@ -130,35 +130,39 @@ impl<M> Variable<M> {
 
     /// Checks `value` against the variable's type and declared range; the message names
     /// the variable, the value and the allowed range.
+    #[inline]
     pub fn check(&self, value: Value) -> Result<(), String> {
-        match (self.ty, value) {
+        let ok = match (self.ty, value) {
+            // An input is only sampled in doStep, which refuses a non-finite one.
             (Type::Real { min, max, .. }, Value::Real(v)) => {
-                let inside =
-                    v.is_finite() && min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m);
-                if inside || (self.causality == Causality::Input && !v.is_finite()) {
-                    // An input is only sampled in doStep, which refuses a non-finite one.
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "{} = {v} is out of range: allowed {}",
-                        self.name,
-                        self.range()
-                    ))
-                }
+                (v.is_finite() && min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m))
+                    || (self.causality == Causality::Input && !v.is_finite())
             }
             (Type::Enumeration { items, .. }, Value::Integer(v)) => {
-                if (1..=items.len() as i32).contains(&v) {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "{} = {v} is out of range: allowed {}",
-                        self.name,
-                        self.range()
-                    ))
-                }
+                (1..=items.len() as i32).contains(&v)
             }
-            (Type::Boolean, Value::Boolean(_)) => Ok(()),
-            _ => Err(format!("{} is not of the type of this call", self.name)),
+            (Type::Boolean, Value::Boolean(_)) => true,
+            _ => false,
+        };
+        if ok { Ok(()) } else { Err(self.refusal(value)) }
+    }
+
+    #[cold]
+    fn refusal(&self, value: Value) -> String {
+        let shown = match value {
+            Value::Real(v) => v.to_string(),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+        };
+        match (self.ty, value) {
+            (Type::Real { .. }, Value::Real(_))
+            | (Type::Enumeration { .. }, Value::Integer(_))
+            | (Type::Boolean, Value::Boolean(_)) => format!(
+                "{} = {shown} is out of range: allowed {}",
+                self.name,
+                self.range()
+            ),
+            _ => format!("{} is not of the type of this call", self.name),
         }
     }
 
@@ -189,13 +193,17 @@ impl<M> Variable<M> {
     }
 }
 
-/// Every check a table must pass: unique names and value references, valid
+/// Every check a table must pass: unique names, value references unique across types
+/// and below 65,535 (the instance indexes its rows by value reference), valid
 /// causality/variability/initial combinations (FMI 2.0 tables 2 and 3), setters
 /// exactly where a value may be set.
 pub fn validate_table<M>(variables: &[Variable<M>]) -> Result<(), String> {
     for (i, v) in variables.iter().enumerate() {
+        if v.vr >= u32::from(u16::MAX) {
+            return Err(format!("{}: value reference {} above 65,534", v.name, v.vr));
+        }
         for w in &variables[..i] {
-            if w.vr == v.vr && std::mem::discriminant(&w.ty) == std::mem::discriminant(&v.ty) {
+            if w.vr == v.vr {
                 return Err(format!(
                     "{} and {} share value reference {}",
                     w.name, v.name, v.vr

@@ -1,155 +1,34 @@
-//! No heap allocation on the controller FMU's step path: a counting global allocator
-//! around 10,000 cycles of `fmi2SetReal(x, v, theta, omega, F_applied)`, `fmi2DoStep`,
-//! `fmi2GetReal(F, x_ref, e, s, N_hat)` after initialisation (which may allocate). The calls go through the generic entry points
-//! of `fmi2_export::ffi`, which the exported `fmi2SetReal`, `fmi2DoStep` and
-//! `fmi2GetReal` of this crate forward to unchanged, with the same arguments.
+//! No heap allocation on the controller FMU's step path: 10,000 cycles of
+//! `fmi2SetReal(x, v, theta, omega, F_applied)`, `fmi2DoStep`, `fmi2GetReal(F, x_ref, e,
+//! s, N_hat)` under a counting allocator (see `fmi2-export/tests/support/step_path.rs`).
 
-use fmi2_export::Model;
-use fmi2_export::ffi::{self, FMI2_CO_SIMULATION, FMI2_OK, Fmi2CallbackFunctions};
-use fmi2_export::table::Value;
+#[path = "../../fmi2-export/tests/support/step_path.rs"]
+mod step_path;
+
 use fmu_controller::ControllerFmu;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::ffi::CString;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads do not count).
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn allocations() -> u64 {
-    ALLOCATIONS.with(Cell::get)
-}
-
-fn count() {
-    ALLOCATIONS.with(|n| n.set(n.get() + 1));
-}
-
-// SAFETY: forwards every call unchanged to the system allocator, which upholds the
-// `GlobalAlloc` contract; the counter (a const-initialised thread-local without
-// destructor, so touching it never allocates) has no effect on the memory handed out.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same layout contract as our caller's.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same layout contract as our caller's.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: `ptr` came from `System` with this layout.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn vr(name: &str) -> u32 {
-    ControllerFmu::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .vr
-}
-
-/// What the exported `fmi2GetReal` passes as `read`.
-fn real(v: Value) -> f64 {
-    match v {
-        Value::Real(x) => x,
-        _ => f64::NAN,
-    }
-}
 
 #[test]
 fn set_do_step_get_cycles_do_not_allocate() {
-    let guid = CString::new(fmi2_export::guid::<ControllerFmu>()).unwrap();
-    // The `fmi` importer's callbacks (its C logger): the same `#[repr(C)]` struct as
-    // ours, checked field by field in tests/tests/abi.rs.
-    let callbacks = fmi::fmi2::CallbackFunctions::default();
-    let inputs = ["x", "v", "theta", "omega", "F_applied"].map(vr);
-    let outputs = ["F", "x_ref", "e", "s", "N_hat"].map(vr);
-    let h = 1e-3;
-    // SAFETY: every pointer passed is valid for its call (NUL-terminated strings, the
-    // callbacks struct and arrays of the stated lengths, alive across the calls); `c`
-    // is the live component `instantiate` returned, freed once at the end.
-    unsafe {
-        let c = ffi::instantiate::<ControllerFmu>(
-            c"no-alloc".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            c"".as_ptr(),
-            (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        // `instantiate` silenced panics for the whole process (right for the cdylib, with
-        // its own std); this test binary wants its assertion messages back.
-        drop(std::panic::take_hook());
-        assert_eq!(
-            ffi::setup_experiment::<ControllerFmu>(c, 0, 0.0, 0.0, 0, 0.0),
-            FMI2_OK
-        );
-        assert_eq!(ffi::enter_initialization_mode::<ControllerFmu>(c), FMI2_OK);
-        assert_eq!(ffi::exit_initialization_mode::<ControllerFmu>(c), FMI2_OK);
-
-        let mut y = [0.0; 5];
-        let before = allocations();
-        for k in 0..10_000 {
-            // A crane that swings and drifts toward the target, the force of the last step
-            // applied.
-            let t = k as f64 * h;
-            let u = [
+    let inputs = ["x", "v", "theta", "omega", "F_applied"];
+    let outputs = ["F", "x_ref", "e", "s", "N_hat"];
+    // A crane that swings and drifts toward the target, the force of the last step applied.
+    let (allocations, y) =
+        step_path::allocations::<ControllerFmu, 5, 5>(inputs, outputs, 10_000, |k, y| {
+            let t = k as f64 * 1e-3;
+            [
                 0.3 * t,
                 0.3,
                 0.05 * (3.0 * t).sin(),
                 0.15 * (3.0 * t).cos(),
                 y[0],
-            ];
-            let status = ffi::set::<ControllerFmu, f64>(
-                c,
-                "fmi2SetReal",
-                inputs.as_ptr(),
-                inputs.len(),
-                u.as_ptr(),
-                Value::Real,
-            );
-            assert_eq!(status, FMI2_OK);
-            assert_eq!(ffi::do_step::<ControllerFmu>(c, k as f64 * h, h), FMI2_OK);
-            let status = ffi::get::<ControllerFmu, f64>(
-                c,
-                "fmi2GetReal",
-                outputs.as_ptr(),
-                outputs.len(),
-                y.as_mut_ptr(),
-                Value::Real(0.0),
-                real,
-            );
-            assert_eq!(status, FMI2_OK);
-        }
-        let allocations = allocations() - before;
-        assert!(
-            y.iter().all(|v| v.is_finite()) && y[0] != 0.0,
-            "outputs {y:?}"
-        );
-        assert_eq!(
-            allocations, 0,
-            "allocations in 10,000 set + doStep + get cycles"
-        );
-        ffi::free_instance::<ControllerFmu>(c);
-    }
+            ]
+        });
+    assert!(
+        y.iter().all(|v| v.is_finite()) && y[0] != 0.0,
+        "outputs {y:?}"
+    );
+    assert_eq!(
+        allocations, 0,
+        "allocations in 10,000 set + doStep + get cycles"
+    );
 }

@@ -1,0 +1,141 @@
+//! Shared by the model crates' `tests/no_alloc.rs` (included with `#[path]`): a counting
+//! global allocator, and [`allocations`], which counts the heap allocations of repeated
+//! `fmi2SetReal(inputs)` → `fmi2DoStep` → `fmi2GetReal(outputs)` cycles on an
+//! initialised instance. The calls go through the generic entry points of
+//! `fmi2_export::ffi`, which a model crate's exported `fmi2SetReal`, `fmi2DoStep` and
+//! `fmi2GetReal` forward to unchanged, with the same arguments.
+
+use fmi2_export::Model;
+use fmi2_export::ffi::{self, FMI2_CO_SIMULATION, FMI2_OK, Fmi2CallbackFunctions};
+use fmi2_export::table::Value;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ffi::CString;
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads do not count).
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+fn allocated() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn count() {
+    ALLOCATIONS.with(|n| n.set(n.get() + 1));
+}
+
+// SAFETY: forwards every call unchanged to the system allocator, which upholds the
+// `GlobalAlloc` contract; the counter (a const-initialised thread-local without
+// destructor, so touching it never allocates) has no effect on the memory handed out.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: same layout contract as our caller's.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: same layout contract as our caller's.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        // SAFETY: `ptr` came from `System` with this layout.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn vr<M: Model>(name: &str) -> u32 {
+    M::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
+}
+
+/// What the exported `fmi2GetReal` passes as `read`.
+fn real(v: Value) -> f64 {
+    match v {
+        Value::Real(x) => x,
+        _ => f64::NAN,
+    }
+}
+
+/// The heap allocations of `cycles` set → step (1 ms) → get cycles of model `M` after
+/// initialisation (which may allocate), with the inputs `drive(k, outputs of step k − 1)`;
+/// and the last outputs.
+pub fn allocations<M: Model, const I: usize, const O: usize>(
+    inputs: [&str; I],
+    outputs: [&str; O],
+    cycles: usize,
+    drive: impl Fn(usize, &[f64; O]) -> [f64; I],
+) -> (u64, [f64; O]) {
+    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+    // The `fmi` importer's callbacks (its C logger): the same `#[repr(C)]` struct as
+    // ours, checked field by field in tests/tests/abi.rs.
+    let callbacks = fmi::fmi2::CallbackFunctions::default();
+    let (inputs, outputs) = (inputs.map(vr::<M>), outputs.map(vr::<M>));
+    let h = 1e-3;
+    // SAFETY: every pointer passed is valid for its call (NUL-terminated strings, the
+    // callbacks struct and arrays of the stated lengths, alive across the calls); `c`
+    // is the live component `instantiate` returned, freed once at the end.
+    unsafe {
+        let c = ffi::instantiate::<M>(
+            c"no-alloc".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            c"".as_ptr(),
+            (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        // `instantiate` silenced panics (right for the cdylib, with its own std); this
+        // test binary wants its assertion messages back.
+        drop(std::panic::take_hook());
+        assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
+        assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);
+        let mut y = [0.0; O];
+        let before = allocated();
+        for k in 0..cycles {
+            let u = drive(k, &y);
+            let status = ffi::set::<M, f64>(
+                c,
+                "fmi2SetReal",
+                inputs.as_ptr(),
+                I,
+                u.as_ptr(),
+                Value::Real,
+            );
+            assert_eq!(status, FMI2_OK);
+            assert_eq!(ffi::do_step::<M>(c, k as f64 * h, h), FMI2_OK);
+            let status = ffi::get::<M, f64>(
+                c,
+                "fmi2GetReal",
+                outputs.as_ptr(),
+                O,
+                y.as_mut_ptr(),
+                Value::Real(0.0),
+                real,
+            );
+            assert_eq!(status, FMI2_OK);
+        }
+        let n = allocated() - before;
+        ffi::free_instance::<M>(c);
+        (n, y)
+    }
+}
