@@ -16,7 +16,7 @@
 //! under memcheck; a long run: `cargo run --release -p crane-fmu-tests --bin fuzz-calls
 //! -- 2000000 [seed]`.
 
-use crate::host::{DISCARD, ERROR, Host, OK, forget_logs};
+use crate::host::{DISCARD, ERROR, HOSTILE, Host, OK, forget_logs};
 use crate::standard::{St, TABLE, allowed};
 use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate, fmi2Status};
 use fmi::traits::FmiImport;
@@ -46,21 +46,6 @@ impl Rng {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
-
-const HOSTILE: [f64; 12] = [
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    5e-324,
-    -2.2e-308,
-    1e9,
-    -1e9,
-    4.0,
-    -7.0,
-    0.0,
-    1e300,
-    f64::MIN,
-];
 
 /// What the oracle knows of one FMU state: the shadowed (state, time, stop) it holds.
 type Shadow = Option<(St, f64, Option<f64>)>;

@@ -18,6 +18,24 @@ pub const DISCARD: fmi2Status = binding::fmi2Status_fmi2Discard;
 /// `fmi2Error`.
 pub const ERROR: fmi2Status = binding::fmi2Status_fmi2Error;
 
+/// Values a hostile host sends: non-finite, denormal, zero, huge, and angles past ±π.
+pub const HOSTILE: [f64; 14] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    5e-324,
+    -2.2e-308,
+    0.0,
+    1e9,
+    -1e9,
+    4.0,
+    -7.0,
+    1e6,
+    1e300,
+    f64::MAX,
+    f64::MIN,
+];
+
 /// One loaded FMU library, as a host sees it.
 pub struct Host {
     /// The imported FMU (its extracted archive lives as long as this).

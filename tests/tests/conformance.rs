@@ -15,7 +15,7 @@
 //! returns `fmi2Fatal` (`canRunAsynchronuously = false`; the fuzzer in `fuzz.rs` checks
 //! that no call sequence ever produces those statuses).
 
-use crane_fmu_tests::host::{DISCARD, ERROR, Host, OK, logged};
+use crane_fmu_tests::host::{DISCARD, ERROR, HOSTILE, Host, OK, logged};
 use crane_fmu_tests::standard::{STATES, St, TABLE};
 use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
 use fmi::traits::FmiImport;
@@ -598,22 +598,6 @@ fn step_and_check(
     }
     statuses
 }
-
-/// Values a hostile host sends: non-finite, denormal, huge, and angles past ±π.
-const HOSTILE: [f64; 12] = [
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    5e-324,
-    -2.2e-308,
-    1e9,
-    -1e9,
-    4.0,
-    -7.0,
-    1e6,
-    1e300,
-    f64::MAX,
-];
 
 #[test]
 fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
