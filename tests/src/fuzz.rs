@@ -12,6 +12,11 @@
 //! survives. Every crash the fuzzer found became a regression test (see the closing
 //! note of the hostile-hosts issue and `conformance.rs`).
 //!
+//! The seed fixes the calls and arguments; which outcomes follow can also depend on
+//! where the allocator puts instances and states (a freed address the allocator hands
+//! out again is a live pointer), so a run under valgrind, whose allocator does not reuse
+//! addresses at once, tallies differently from a native run of the same seed.
+//!
 //! `tests/tests/fuzz.rs` runs a bounded budget in CI; `scripts/valgrind.sh` runs one
 //! under memcheck; a long run: `cargo run --release -p crane-fmu-tests --bin fuzz-calls
 //! -- 2000000 [seed]`.
