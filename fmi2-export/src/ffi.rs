@@ -770,14 +770,15 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     }
 }
 
-/// A call this FMU does not support: logs and returns `fmi2Error`.
+/// A call this FMU does not support (its capability flag is false, or it is Model
+/// Exchange): the state check as for any call, then `fmi2Error` with a log line.
 ///
 /// # Safety
 /// `c` is null or a live component of model `M`.
-pub unsafe fn unsupported<M: Model>(c: Fmi2Component, name: &str) -> Fmi2Status {
+pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call, name: &str) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::FmuState, name, |_| {
+        guard::<M>(c, call, name, |_| {
             Err("not supported by this Co-Simulation FMU (see modelDescription.xml)".into())
         })
     }
@@ -1098,7 +1099,13 @@ macro_rules! export_fmi2 {
                 _dv_known: *const Fmi2Real,
                 _dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetDirectionalDerivative") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::GetDirectionalDerivative,
+                        "fmi2GetDirectionalDerivative",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -1108,7 +1115,13 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *const Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2SetRealInputDerivatives") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::SetRealInputDerivatives,
+                        "fmi2SetRealInputDerivatives",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -1118,7 +1131,13 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetRealOutputDerivatives") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::GetRealOutputDerivatives,
+                        "fmi2GetRealOutputDerivatives",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
@@ -1131,7 +1150,7 @@ macro_rules! export_fmi2 {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2CancelStep") }
+                unsafe { unsupported::<M>(c, $crate::instance::Call::CancelStep, "fmi2CancelStep") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(
@@ -1176,18 +1195,36 @@ macro_rules! export_fmi2 {
             // Model Exchange: exported for hosts that bind every symbol; never allowed here.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2EnterEventMode") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2EnterEventMode",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: Fmi2Component,
                 _info: *mut std::ffi::c_void,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2NewDiscreteStates") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2NewDiscreteStates",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2EnterContinuousTimeMode") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2EnterContinuousTimeMode",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
@@ -1196,11 +1233,17 @@ macro_rules! export_fmi2 {
                 _enter_event_mode: *mut Fmi2Boolean,
                 _terminate: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2CompletedIntegratorStep") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2CompletedIntegratorStep",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, _t: Fmi2Real) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2SetTime") }
+                unsafe { unsupported::<M>(c, $crate::instance::Call::ModelExchange, "fmi2SetTime") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetContinuousStates(
@@ -1208,7 +1251,13 @@ macro_rules! export_fmi2 {
                 _x: *const Fmi2Real,
                 _n: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2SetContinuousStates") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2SetContinuousStates",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDerivatives(
@@ -1216,7 +1265,13 @@ macro_rules! export_fmi2 {
                 _dx: *mut Fmi2Real,
                 _n: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetDerivatives") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2GetDerivatives",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetEventIndicators(
@@ -1224,7 +1279,13 @@ macro_rules! export_fmi2 {
                 _z: *mut Fmi2Real,
                 _n: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetEventIndicators") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2GetEventIndicators",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetContinuousStates(
@@ -1232,7 +1293,13 @@ macro_rules! export_fmi2 {
                 _x: *mut Fmi2Real,
                 _n: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetContinuousStates") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2GetContinuousStates",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
@@ -1240,7 +1307,13 @@ macro_rules! export_fmi2 {
                 _x: *mut Fmi2Real,
                 _n: usize,
             ) -> Fmi2Status {
-                unsafe { unsupported::<M>(c, "fmi2GetNominalsOfContinuousStates") }
+                unsafe {
+                    unsupported::<M>(
+                        c,
+                        $crate::instance::Call::ModelExchange,
+                        "fmi2GetNominalsOfContinuousStates",
+                    )
+                }
             }
         }
     };

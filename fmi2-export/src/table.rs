@@ -281,18 +281,19 @@ pub fn guid<M: Default>(info: &ModelInfo, variables: &[Variable<M>]) -> String {
     )
 }
 
-/// A `Real` parameter with `variability="fixed"` and `initial="exact"`, read from and
-/// written to the field path `$field` of the model.
+/// A `Real` variable stored in the field path `$field` of the model (read and written
+/// there): the common body of [`real_parameter!`] and [`real_input!`].
+#[doc(hidden)]
 #[macro_export]
-macro_rules! real_parameter {
-    ($vr:expr, $name:expr, $description:expr, $unit:expr, $min:expr, $max:expr, $($field:ident).+) => {
+macro_rules! real_field {
+    ($vr:expr, $name:expr, $description:expr, $causality:ident, $variability:ident, $initial:expr, $unit:expr, $min:expr, $max:expr, $($field:ident).+) => {
         $crate::table::Variable {
             vr: $vr,
             name: $name,
             description: $description,
-            causality: $crate::table::Causality::Parameter,
-            variability: $crate::table::Variability::Fixed,
-            initial: Some($crate::table::Initial::Exact),
+            causality: $crate::table::Causality::$causality,
+            variability: $crate::table::Variability::$variability,
+            initial: $initial,
             ty: $crate::table::Type::Real { unit: $unit, min: $min, max: $max },
             get: |m| $crate::table::Value::Real(m.$($field).+),
             set: Some(|m, v| {
@@ -304,25 +305,25 @@ macro_rules! real_parameter {
     };
 }
 
+/// A `Real` parameter with `variability="fixed"` and `initial="exact"`, read from and
+/// written to the field path `$field` of the model.
+#[macro_export]
+macro_rules! real_parameter {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $min:expr, $max:expr, $($field:ident).+) => {
+        $crate::real_field!(
+            $vr, $name, $description, Parameter, Fixed,
+            Some($crate::table::Initial::Exact), $unit, $min, $max, $($field).+
+        )
+    };
+}
+
 /// A continuous `Real` input, stored in the field path `$field` of the model.
 #[macro_export]
 macro_rules! real_input {
     ($vr:expr, $name:expr, $description:expr, $unit:expr, $($field:ident).+) => {
-        $crate::table::Variable {
-            vr: $vr,
-            name: $name,
-            description: $description,
-            causality: $crate::table::Causality::Input,
-            variability: $crate::table::Variability::Continuous,
-            initial: None,
-            ty: $crate::table::Type::Real { unit: $unit, min: None, max: None },
-            get: |m| $crate::table::Value::Real(m.$($field).+),
-            set: Some(|m, v| {
-                if let $crate::table::Value::Real(x) = v {
-                    m.$($field).+ = x;
-                }
-            }),
-        }
+        $crate::real_field!(
+            $vr, $name, $description, Input, Continuous, None, $unit, None, None, $($field).+
+        )
     };
 }
 

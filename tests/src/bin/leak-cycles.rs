@@ -10,12 +10,31 @@
 //! Usage: `leak-cycles [cycles]` (default 1000). Exits non-zero on any unexpected status.
 
 use crane_fmu_tests::host::{Host, OK};
+use fmi::fmi2::binding::{Fmi2Binding, fmi2Component, fmi2FMUstate};
 use std::ptr::null_mut;
 
 fn check(what: &str, status: u32) {
     if status != OK {
         eprintln!("{what}: status {status}");
         std::process::exit(1);
+    }
+}
+
+/// Serializes FMU state `state` of instance `c`.
+///
+/// # Safety
+/// `c` is a live instance of `lib` and `state` a live state of it.
+unsafe fn serialize(lib: &Fmi2Binding, c: fmi2Component, state: fmi2FMUstate) -> Vec<i8> {
+    let mut size = 0;
+    // SAFETY: by the caller's contract; `size` and `bytes` are valid for the calls.
+    unsafe {
+        check("size", lib.fmi2SerializedFMUstateSize(c, state, &mut size));
+        let mut bytes = vec![0; size];
+        check(
+            "serialize",
+            lib.fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
+        );
+        bytes
     }
 }
 
@@ -46,13 +65,8 @@ fn main() {
                 }
                 let mut state = null_mut();
                 check("get state", lib.fmi2GetFMUstate(c, &mut state));
-                let mut size = 0;
-                check("size", lib.fmi2SerializedFMUstateSize(c, state, &mut size));
-                let mut bytes = vec![0; size];
-                check(
-                    "serialize",
-                    lib.fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
-                );
+                let bytes = serialize(lib, c, state);
+                let size = bytes.len();
                 let mut copy = null_mut();
                 check(
                     "deserialize",
@@ -80,13 +94,7 @@ fn main() {
                 let mut state = null_mut();
                 check("get state", lib.fmi2GetFMUstate(c, &mut state));
                 check("reuse state", lib.fmi2GetFMUstate(c, &mut state));
-                let mut size = 0;
-                check("size", lib.fmi2SerializedFMUstateSize(c, state, &mut size));
-                let mut bytes = vec![0; size];
-                check(
-                    "serialize",
-                    lib.fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
-                );
+                serialize(lib, c, state);
                 check("free state", lib.fmi2FreeFMUstate(c, &mut state));
             }
             lib.fmi2FreeInstance(c);
