@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{281c85b7-7e00-b4d6-30e4-e2014f054e6b}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{255fd578-ab1d-da38-3323-1ecb9228a40d}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -39,31 +39,17 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
-    <SimpleType name="Law">
-      <Enumeration>
-        <Item name="tde_smc" value="1" description="Proposed: time-delay estimation + sliding mode, eq. (18)"/>
-        <Item name="wu" value="2" description="Wu et al., nominal model"/>
-        <Item name="lei" value="3" description="Lei et al., nominal model (not reproduced: docs/baselines.md)"/>
-      </Enumeration>
+    <SimpleType name="Law" description="1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)">
+      <Integer min="1" max="3"/>
     </SimpleType>
-    <SimpleType name="ForceSource">
-      <Enumeration>
-        <Item name="applied" value="1" description="F_applied from the plant: right under Gauss-Seidel and Jacobi coupling"/>
-        <Item name="own_output" value="2" description="The controller&apos;s previous output: right only without coupling delay"/>
-      </Enumeration>
+    <SimpleType name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay">
+      <Integer min="1" max="2"/>
     </SimpleType>
-    <SimpleType name="WuReading">
-      <Enumeration>
-        <Item name="literal" value="1" description="Every lost sign a minus, brackets as printed (reproduces the paper)"/>
-        <Item name="product" value="2" description="Reading R of the spec: -k_d k_p xi_dot - k_p xi"/>
-        <Item name="split" value="3" description="Reading B of the spec"/>
-      </Enumeration>
+    <SimpleType name="WuReading" description="1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec">
+      <Integer min="1" max="3"/>
     </SimpleType>
-    <SimpleType name="LeiReading">
-      <Enumeration>
-        <Item name="gains_on_cart" value="1" description="k_p, k_d on the cart terms only (closest to the paper)"/>
-        <Item name="gains_on_chi" value="2" description="k_p, k_d on chi and its rate (reading R of the spec)"/>
-      </Enumeration>
+    <SimpleType name="LeiReading" description="1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)">
+      <Integer min="1" max="2"/>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -73,8 +59,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="law" valueReference="0" description="Control law" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Law" start="1"/>
+    <ScalarVariable name="law" valueReference="0" description="Control law: 1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="Law" min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="1000000.0" start="35.0"/>
@@ -103,8 +89,8 @@
     <ScalarVariable name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>
     </ScalarVariable>
-    <ScalarVariable name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="ForceSource" start="1"/>
+    <ScalarVariable name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="ForceSource" min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="wu_k_d" valueReference="11" description="Wu et al.: k_d" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="1000000.0" start="3.2"/>
@@ -118,8 +104,8 @@
     <ScalarVariable name="wu_lambda" valueReference="14" description="Wu et al.: lambda" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="1e-6" max="1000000.0" start="1.8"/>
     </ScalarVariable>
-    <ScalarVariable name="wu_reading" valueReference="15" description="Wu et al.: reading of the garbled printed law" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="WuReading" start="1"/>
+    <ScalarVariable name="wu_reading" valueReference="15" description="Wu et al.: reading of the garbled printed law: 1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="WuReading" min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lei_k1" valueReference="16" description="Lei et al.: super-twisting gain k1" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1000000.0" start="1.35"/>
@@ -139,8 +125,8 @@
     <ScalarVariable name="lei_alpha2" valueReference="21" description="Lei et al.: alpha2 (negative: the +alpha2 reading)" causality="parameter" variability="fixed" initial="exact">
       <Real min="-1000.0" max="1000.0" start="3.2"/>
     </ScalarVariable>
-    <ScalarVariable name="lei_reading" valueReference="22" description="Lei et al.: reading of the garbled printed law" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="LeiReading" start="1"/>
+    <ScalarVariable name="lei_reading" valueReference="22" description="Lei et al.: reading of the garbled printed law: 1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="LeiReading" min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="M_nom" valueReference="23" description="Baselines&apos; nominal cart mass" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="1000000.0" start="24.0"/>

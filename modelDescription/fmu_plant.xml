@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{57cc748c-4876-0bf6-57f8-e08855773813}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{6abe2f0b-16e0-9b3a-2e94-4c787816a6f9}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -33,11 +33,8 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
-    <SimpleType name="Disturbance">
-      <Enumeration>
-        <Item name="none" value="1" description="No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext)"/>
-        <Item name="paper" value="2" description="Friction and drag of the paper&apos;s section 6.4"/>
-      </Enumeration>
+    <SimpleType name="Disturbance" description="1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4">
+      <Integer min="1" max="2"/>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -59,8 +56,8 @@
     <ScalarVariable name="g" valueReference="3" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.01" max="1000.0" start="9.8"/>
     </ScalarVariable>
-    <ScalarVariable name="disturbance" valueReference="4" description="State-dependent disturbance model" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Disturbance" start="1"/>
+    <ScalarVariable name="disturbance" valueReference="4" description="State-dependent disturbance model: 1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="Disturbance" min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0"/>

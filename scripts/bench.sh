@@ -5,7 +5,8 @@
 # floor (criterion), one 20 s closed loop through every master (Python, one run), the
 # fmpy master vs its stubbed loop, the HIL latency percentiles over 10^6 steps and the
 # cost growth with sub-steps and instances, and the instruction counts of the core
-# and the native closed loop (callgrind). Takes about six minutes.
+# and the native closed loop (callgrind), and the portable libraries against a
+# host-linked build of the same code. Takes about seven minutes.
 # Usage: scripts/bench.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,7 @@ medians() { "$PY" tests/python/criterion_medians.py "$@"; echo; }
 
 PY=$(scripts/python-env.sh)
 scripts/package.sh
+scripts/package.sh --native
 cargo build --quiet --release -p crane-fmu-tests --bins
 
 step "machine"
@@ -39,6 +41,9 @@ medians exchange
 step "plant step vs the C floor: cargo bench -p crane-fmu-tests --bench c_floor"
 cargo bench --quiet -p crane-fmu-tests --bench c_floor 2>&1 | results
 medians plant_step_1ms "C rk4 step (10 substeps)"
+
+step "portable (glibc 2.17, zig) against host-linked libraries: cargo bench -p crane-fmu-tests --bench link_flavour"
+cargo bench --quiet -p crane-fmu-tests --bench link_flavour
 
 step "one 20 s closed loop through every master: tests/python/bench_closed_loop.py"
 "$PY" tests/python/bench_closed_loop.py

@@ -1,27 +1,51 @@
 #!/usr/bin/env bash
-# Builds both FMUs (profile `ship`: release with fat LTO) and packs them: target/fmu/fmu_plant.fmu and
-# target/fmu/fmu_controller.fmu (modelDescription.xml, binaries/linux64/<id>.so,
-# documentation/index.html). Packing twice gives byte-identical files. Also packs the
-# test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
-# Usage: scripts/package.sh
+# Builds both FMUs (profile `ship`: release with fat LTO) as portable Linux libraries and
+# packs them: target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu
+# (modelDescription.xml, binaries/linux64/<id>.so, documentation/index.html), and the
+# closed loop target/fmu/crane.ssp. Packing twice gives byte-identical files. Also packs
+# the test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
+#
+# Portable: cargo-zigbuild links against glibc 2.17 (target x86_64-unknown-linux-gnu.2.17;
+# ziglang and cargo-zigbuild come pinned from PyPI into .venv), so the libraries load on
+# every x86-64 Linux since CentOS 7 (docs/portability.md). The packer reads each
+# library's ELF and refuses one that needs a newer glibc or anything beyond the C runtime.
+# Nothing here needs the fmi importer, bindgen or libclang.
+#
+# --native links with this machine's own toolchain into target/fmu-native/ instead (needs
+# this host's glibc; scripts/bench.sh compares its speed with the portable build).
+# Usage: scripts/package.sh [--native]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo build --profile ship -p fmu-plant -p fmu-controller -p fmu-panic
-mkdir -p target/fmu target/fmu-test
-for triple in fmu_plant:pack_plant:fmu fmu_controller:pack_controller:fmu fmu_panic:pack_panic:fmu-test; do
-  IFS=: read -r id example dir <<<"$triple"
-  so="target/ship/lib${id}.so"
-  # The .so must need nothing beyond the C runtime.
-  extra=$(ldd "$so" | awk '{print $1}' | grep -vE '^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|/lib64/ld-linux-x86-64\.so\.2)$' || true)
-  if [ -n "$extra" ]; then
-    echo "error: $so depends on: $extra" >&2
-    exit 1
-  fi
-  cargo run --quiet --release -p "${id//_/-}" --example "$example" -- "$so" "target/${dir}/${id}.fmu"
-  echo "packed target/${dir}/${id}.fmu"
+flavour=${1:-portable}
+ids=(fmu_plant fmu_controller fmu_panic)
+packages=(-p fmu-plant -p fmu-controller -p fmu-panic)
+case "$flavour" in
+  portable)
+    PY=$(scripts/python-env.sh main)
+    PATH="$(dirname "$PY"):$PATH" cargo zigbuild --profile ship \
+      --target x86_64-unknown-linux-gnu.2.17 "${packages[@]}"
+    built=target/x86_64-unknown-linux-gnu/ship fmu=target/fmu test=target/fmu-test floor=()
+    ;;
+  --native)
+    cargo build --profile ship "${packages[@]}"
+    built=target/ship fmu=target/fmu-native test=target/fmu-native floor=(--any-glibc)
+    ;;
+  *) echo "usage: scripts/package.sh [--native]" >&2; exit 2 ;;
+esac
+
+mkdir -p "$fmu" "$test"
+for id in "${ids[@]}"; do
+  dir=$fmu
+  [ "$id" = fmu_panic ] && dir=$test
+  # The packing binary of each model crate (feature `pack`): its table, quick-xml, zip.
+  cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
+    "${floor[@]}" "$built/lib${id}.so" "$dir/${id}.fmu"
+  echo "packed $dir/${id}.fmu"
 done
-# The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master).
-cargo run --quiet --release -p model-description --example pack_ssp -- \
-  modelDescription/SystemStructure.ssd target/fmu/crane.ssp target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu
-echo "packed target/fmu/crane.ssp"
+if [ "$flavour" = portable ]; then
+  # The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master).
+  cargo run --quiet --release -p model-description --bin pack_ssp -- \
+    modelDescription/SystemStructure.ssd target/fmu/crane.ssp target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu
+  echo "packed target/fmu/crane.ssp"
+fi

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out}
 
-PY=$(scripts/python-env.sh)
+PY=$(scripts/python-env.sh main)
 scripts/package.sh
 cargo run --quiet --release -p crane --bin reference -- target/reference
 "$PY" tests/python/run_cases.py "$out"

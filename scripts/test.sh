@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Every check the project has: formatting, clippy (warnings are errors), a build of the
-# benchmarks, packing both FMUs, the Rust tests (cargo test, including the black-box
-# tests that load the .fmu files through the fmi importer: conformance suite, fuzzer,
-# panic safety, concurrency), valgrind memcheck over both FMUs (scripts/valgrind.sh) and
-# the Python tests (pytest with fmpy). Installs what a fresh machine lacks: the
-# rustfmt/clippy components, libclang-dev (bindgen, for the fmi crate), valgrind and a
-# venv with the pinned requirements.
+# Every check the project has: the main job as on a bare machine (libclang hidden, and
+# the dependency graph of its packages free of the fmi importer), formatting, clippy
+# (warnings are errors), a build of the benchmarks, packing both FMUs, the Rust tests
+# (cargo test, including the black-box tests that load the .fmu files through the fmi
+# importer: conformance suite, fuzzer, panic safety, concurrency, the glibc floor),
+# valgrind memcheck over both FMUs (scripts/valgrind.sh), the FMUs in a Debian 11 userland
+# (scripts/check-old-glibc.sh), the FMI cross-check tree (scripts/cross-check.sh) and the
+# Python tests (pytest with fmpy, libcosim, Ecos and fmutool). Installs what a fresh
+# machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
+# crate), valgrind, debootstrap and a venv with the pinned requirements.
 # Ends with one line: "tests: N passed, M failed".
 # Usage: scripts/test.sh
 set -euo pipefail
@@ -18,25 +21,36 @@ if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 
   rustup component add rustfmt clippy
 fi
 missing=()
-for pkg in libclang-dev valgrind; do
+for pkg in libclang-dev valgrind debootstrap; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-PY=$(scripts/python-env.sh)
+PY=$(scripts/python-env.sh tests)
+
+step "the main job on a bare machine: no importer in its build, libclang hidden"
+# What the main job builds (the FMU libraries, their packing binaries, crane's reference
+# runner) must not pull the fmi importer, whose bindgen needs libclang.
+graph=$(cargo tree -e normal,build --prefix none -p fmu-plant -p fmu-controller -p fmu-panic \
+  -p model-description -p crane --features fmu-plant/pack,fmu-controller/pack,fmu-panic/pack)
+if grep -E '^(fmi|fmi-sys|bindgen|clang-sys) ' <<<"$graph"; then
+  echo "the main job's build pulls the fmi importer (above)" >&2
+  exit 1
+fi
+scripts/without-libclang.sh scripts/run-cases.sh target/main-job
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
-step "cargo clippy --all-targets -- -D warnings"
-cargo clippy --workspace --all-targets -- -D warnings
+step "cargo clippy --all-targets --all-features -- -D warnings"
+cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 step "benches build"
 cargo bench --workspace --no-run
 
-step "package the FMUs, write the reference runner's results"
+step "package the FMUs (portable; the main job built them), write the reference runner's results"
 scripts/package.sh
 cargo run --quiet --release -p crane --bin reference -- target/reference
 
@@ -51,6 +65,12 @@ cargo test --workspace 2>&1 | tee "$log"
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh
+
+step "the FMUs in a Debian 11 userland (glibc 2.31, fmpy 0.3.21) against this machine"
+scripts/check-old-glibc.sh
+
+step "the FMI cross-check tree, validated"
+scripts/cross-check.sh
 
 step "pytest"
 "$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"

@@ -26,6 +26,11 @@ fn closed_loop(c: &mut Criterion) {
     }
     group.finish();
 
+    // The floor of docs/performance.md: the C library's `sin_cos`, as measured there.
+    #[expect(
+        clippy::disallowed_methods,
+        reason = "the floor is defined on the C library's sin_cos"
+    )]
     c.bench_function("floor_800k_sincos", |b| {
         b.iter(|| {
             let mut theta = black_box(0.1_f64);

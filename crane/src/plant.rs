@@ -78,7 +78,7 @@ impl CraneParams {
     /// `F = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²)`.
     #[inline]
     pub fn feedback_linearising_force(&self, theta: f64, omega: f64, u: f64) -> f64 {
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = libm::sincos(theta);
         let m = self.payload_mass;
         (self.cart_mass + m * sin * sin) * u
             - m * sin * (self.gravity * cos + self.cable_length * omega * omega)
@@ -114,9 +114,9 @@ impl CraneParams {
             gravity: g,
         } = *self;
         0.5 * (big_m + m) * s.v * s.v
-            + m * l * s.v * s.omega * s.theta.cos()
+            + m * l * s.v * s.omega * libm::cos(s.theta)
             + 0.5 * m * l * l * s.omega * s.omega
-            + m * g * l * (1.0 - s.theta.cos())
+            + m * g * l * (1.0 - libm::cos(s.theta))
     }
 }
 
@@ -168,9 +168,9 @@ impl DisturbanceModel {
             DisturbanceModel::None => (0.0, 0.0),
             DisturbanceModel::Paper => {
                 let l = p.cable_length;
-                let cos = s.theta.cos();
+                let cos = libm::cos(s.theta);
                 let d1 = -(5.5 * s.v
-                    + 5.0 * (50.0 * s.v).tanh()
+                    + 5.0 * libm::tanh(50.0 * s.v)
                     + 2.0 * s.v * s.v.abs()
                     + 0.5 * l * s.omega * cos);
                 let d2 = -0.5 * l * (s.v * cos + l * s.omega);
@@ -449,7 +449,7 @@ mod tests {
     #[test]
     fn rk4_converges_with_order_four() {
         let (coarse, fine) = (error_at_2s(0.01), error_at_2s(0.005));
-        let order = (coarse / fine).log2();
+        let order = libm::log2(coarse / fine);
         assert!((3.7..4.3).contains(&order), "measured order {order}");
     }
 

@@ -88,10 +88,10 @@ struct Hyperbolic {
 
 impl Hyperbolic {
     fn of(z: f64) -> Self {
-        let q = (-2.0 * z.abs()).exp();
+        let q = libm::exp(-2.0 * z.abs());
         let inv = 1.0 / (1.0 + q);
         Self {
-            ln_cosh_tail: q.ln_1p(),
+            ln_cosh_tail: libm::log1p(q),
             tanh: (1.0 - q) * inv * z.signum(),
             sech2: 4.0 * q * inv * inv,
         }

@@ -291,7 +291,7 @@ fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {
     matches!(
         (v.ty, kind),
         (Type::Real { .. }, Value::Real(_))
-            | (Type::Enumeration { .. }, Value::Integer(_))
+            | (Type::Choice { .. }, Value::Integer(_))
             | (Type::Boolean, Value::Boolean(_))
     )
 }

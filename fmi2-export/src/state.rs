@@ -147,7 +147,7 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let word = next(v.name)?;
         let value = match v.ty {
             Type::Real { .. } => Value::Real(word),
-            Type::Enumeration { .. } if word.fract() == 0.0 && word.abs() < 1e9 => {
+            Type::Choice { .. } if word.fract() == 0.0 && word.abs() < 1e9 => {
                 Value::Integer(word as i32)
             }
             Type::Boolean if word == 0.0 || word == 1.0 => Value::Boolean(word == 1.0),

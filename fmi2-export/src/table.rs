@@ -74,12 +74,14 @@ pub enum Type {
         /// Largest allowed value.
         max: Option<f64>,
     },
-    /// `<Enumeration>` with a `declaredType` in `<TypeDefinitions>`; its items are
-    /// numbered from 1, as FMI 2.0 custom has it.
-    Enumeration {
-        /// Type name.
+    /// One of a list of named choices, coded 1 … n (`fmi2Integer`). The XML declares it
+    /// as an `<Integer>` with `min="1"`, `max="n"` and a `declaredType` whose description
+    /// lists the codes, not as an `<Enumeration>`, which the OSP masters (libcosim, Ecos)
+    /// skip (`docs/architecture.md`, "Choices are coded integers").
+    Choice {
+        /// Type name (`<SimpleType name>`).
         name: &'static str,
-        /// `(item name, description)`, the first item has value 1.
+        /// `(item name, description)`; the first item has code 1.
         items: &'static [(&'static str, &'static str)],
     },
     /// `<Boolean>`.
@@ -91,7 +93,7 @@ pub enum Type {
 pub enum Value {
     /// `fmi2Real`.
     Real(f64),
-    /// `fmi2Integer` (also enumerations).
+    /// `fmi2Integer` (the code of a [`Type::Choice`]).
     Integer(i32),
     /// `fmi2Boolean`.
     Boolean(bool),
@@ -138,7 +140,7 @@ impl<M> Variable<M> {
                 (v.is_finite() && min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m))
                     || (self.causality == Causality::Input && !v.is_finite())
             }
-            (Type::Enumeration { items, .. }, Value::Integer(v)) => {
+            (Type::Choice { items, .. }, Value::Integer(v)) => {
                 (1..=items.len() as i32).contains(&v)
             }
             (Type::Boolean, Value::Boolean(_)) => true,
@@ -156,7 +158,7 @@ impl<M> Variable<M> {
         };
         match (self.ty, value) {
             (Type::Real { .. }, Value::Real(_))
-            | (Type::Enumeration { .. }, Value::Integer(_))
+            | (Type::Choice { .. }, Value::Integer(_))
             | (Type::Boolean, Value::Boolean(_)) => format!(
                 "{} = {shown} is out of range: allowed {}",
                 self.name,
@@ -179,18 +181,26 @@ impl<M> Variable<M> {
                     (None, None) => write!(s, "any finite value"),
                 };
             }
-            Type::Enumeration { items, .. } => {
-                let names: Vec<String> = items
-                    .iter()
-                    .enumerate()
-                    .map(|(i, (n, _))| format!("{} = {n}", i + 1))
-                    .collect();
-                s = names.join(", ");
-            }
+            Type::Choice { items, .. } => s = codes(items, true),
             Type::Boolean => s.push_str("true or false"),
         }
         s
     }
+}
+
+/// The codes of a choice in words: `1 = none, 2 = paper`, or with `meanings`
+/// `1 = none: No state-dependent …; 2 = paper: Friction …`.
+pub fn codes(items: &[(&str, &str)], meanings: bool) -> String {
+    let mut s = String::new();
+    for (i, (name, meaning)) in items.iter().enumerate() {
+        let _ = match (i, meanings) {
+            (0, false) => write!(s, "1 = {name}"),
+            (_, false) => write!(s, ", {} = {name}", i + 1),
+            (0, true) => write!(s, "1 = {name}: {meaning}"),
+            (_, true) => write!(s, "; {} = {name}: {meaning}", i + 1),
+        };
+    }
+    s
 }
 
 /// Every check a table must pass: unique names, value references unique across types
@@ -349,8 +359,9 @@ macro_rules! real_output {
     };
 }
 
-/// An `Enumeration` parameter (`fixed`, `exact`) over `items`, mapped by position to
-/// and from the Rust enum values `[$variant, …]` in the field path `$field`.
+/// A [`Type::Choice`] parameter (`fixed`, `exact`) over `items`, mapped by position to
+/// and from the Rust enum values `[$variant, …]` in the field path `$field` (code 1 is
+/// the first variant).
 #[macro_export]
 macro_rules! enum_parameter {
     ($vr:expr, $name:expr, $description:expr, $type_name:expr, $items:expr, [$($variant:expr),+], $($field:ident).+) => {
@@ -361,7 +372,7 @@ macro_rules! enum_parameter {
             causality: $crate::table::Causality::Parameter,
             variability: $crate::table::Variability::Fixed,
             initial: Some($crate::table::Initial::Exact),
-            ty: $crate::table::Type::Enumeration { name: $type_name, items: $items },
+            ty: $crate::table::Type::Choice { name: $type_name, items: $items },
             get: |m| {
                 let variants = [$($variant),+];
                 $crate::table::Value::Integer(variants.iter().position(|v| *v == m.$($field).+).map_or(1, |i| i as i32 + 1))

@@ -13,7 +13,7 @@ fn golden_model_description_is_current() {
     let rendered = model_description::render::<ControllerFmu>().unwrap();
     assert!(
         golden == rendered,
-        "{path} is stale: run cargo run -p fmu-controller --example pack_controller -- --xml {path}"
+        "{path} is stale: run cargo run -p fmu-controller --features pack --bin pack_controller -- --xml {path}"
     );
 }
 

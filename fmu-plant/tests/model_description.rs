@@ -13,7 +13,7 @@ fn golden_model_description_is_current() {
     let rendered = model_description::render::<PlantFmu>().unwrap();
     assert!(
         golden == rendered,
-        "{path} is stale: run cargo run -p fmu-plant --example pack_plant -- --xml {path}"
+        "{path} is stale: run cargo run -p fmu-plant --features pack --bin pack_plant -- --xml {path}"
     );
 }
 

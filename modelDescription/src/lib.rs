@@ -4,14 +4,21 @@
 //! - GUID: [`fmi2_export::guid`], the same function the library calls at
 //!   `fmi2Instantiate`, so XML and binary always agree.
 //! - `<CoSimulation>` lists only the capabilities that are true.
+//! - A choice (`Type::Choice`) is an `<Integer>` with `min="1"`, `max="n"` and a
+//!   `declaredType`; the descriptions of both give every code and its meaning (fmpy
+//!   shows the variable's). Not `<Enumeration>`: libcosim and Ecos skip those.
 //! - Units: SI base units; angles display in degrees.
 //! - `<ModelStructure>`: every output is a state of the FMU (Co-Simulation, no direct
 //!   feedthrough), so `<Outputs>` give `dependencies=""`; `<InitialUnknowns>` list the
 //!   outputs (initial = calculated) and depend on all knowns.
 //! - Packing is byte-reproducible: fixed entry order and timestamps, no wall clock.
+//! - Only portable libraries are packed: [`elf`] reads what a library needs and the
+//!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.
+
+pub mod elf;
 
 use fmi2_export::Model;
-use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable};
+use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use std::io::Write;
@@ -233,33 +240,28 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
     }
     x.close("UnitDefinitions")?;
 
-    let enumerations: Vec<_> = variables
+    let choices: Vec<_> = variables
         .iter()
         .filter_map(|v| match v.ty {
-            Type::Enumeration { name, items } => Some((name, items)),
+            Type::Choice { name, items } => Some((name, items)),
             _ => None,
         })
         .collect();
-    if !enumerations.is_empty() {
+    if !choices.is_empty() {
         x.open("TypeDefinitions", &[])?;
-        for (i, (name, items)) in enumerations.iter().enumerate() {
-            if enumerations[..i].iter().any(|(n, _)| n == name) {
+        for (i, (name, items)) in choices.iter().enumerate() {
+            if choices[..i].iter().any(|(n, _)| n == name) {
                 continue;
             }
-            x.open("SimpleType", &[("name", name)])?;
-            x.open("Enumeration", &[])?;
-            for (k, (item, description)) in items.iter().enumerate() {
-                let value = (k + 1).to_string();
-                x.empty(
-                    "Item",
-                    &[
-                        ("name", item),
-                        ("value", &value),
-                        ("description", description),
-                    ],
-                )?;
-            }
-            x.close("Enumeration")?;
+            let description = codes(items, true);
+            x.open(
+                "SimpleType",
+                &[("name", name), ("description", &description)],
+            )?;
+            x.empty(
+                "Integer",
+                &[("min", "1"), ("max", &items.len().to_string())],
+            )?;
             x.close("SimpleType")?;
         }
         x.close("TypeDefinitions")?;
@@ -282,10 +284,14 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
     x.open("ModelVariables", &[])?;
     for v in variables {
         let vr = v.vr.to_string();
+        let description = match v.ty {
+            Type::Choice { items, .. } => format!("{}: {}", v.description, codes(items, true)),
+            _ => v.description.to_string(),
+        };
         let mut attributes = vec![
             ("name", v.name),
             ("valueReference", vr.as_str()),
-            ("description", v.description),
+            ("description", description.as_str()),
             ("causality", causality(v.causality)),
             ("variability", variability(v.variability)),
         ];
@@ -311,9 +317,11 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
                 typed.extend(max.map(|m| ("max", real(m))));
                 "Real"
             }
-            Type::Enumeration { name, .. } => {
+            Type::Choice { name, items } => {
                 typed.push(("declaredType", name.into()));
-                "Enumeration"
+                typed.push(("min", "1".into()));
+                typed.push(("max", items.len().to_string()));
+                "Integer"
             }
             Type::Boolean => "Boolean",
         };
@@ -386,7 +394,9 @@ pub fn documentation<M: Model>() -> String {
     )
 }
 
-/// The command line of the `pack_*` examples: `<library.so> <out.fmu>` packs,
+/// The command line of the `pack_*` examples: `<library.so> <out.fmu>` packs a library
+/// that meets the portable floor ([`elf`]); `--any-glibc <library.so> <out.fmu>` packs
+/// one linked against this host's glibc (the benchmarks' comparison build only);
 /// `--xml <out.xml>` writes the XML alone.
 pub fn cli<M: Model>() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -394,8 +404,11 @@ pub fn cli<M: Model>() {
         [flag, xml] if flag == "--xml" => render::<M>().and_then(|text| {
             std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
         }),
-        [library, out] => pack::<M>(Path::new(library), Path::new(out)),
-        _ => Err("usage: <library.so> <out.fmu> | --xml <out.xml>".into()),
+        [flag, library, out] if flag == "--any-glibc" => {
+            pack::<M>(Path::new(library), Path::new(out), true)
+        }
+        [library, out] => pack::<M>(Path::new(library), Path::new(out), false),
+        _ => Err("usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml>".into()),
     };
     if let Err(e) = result {
         eprintln!("{e}");
@@ -442,13 +455,18 @@ pub fn pack_ssp(ssd: &Path, fmus: &[&Path], out: &Path) -> Result<(), String> {
     write_zip(&entries, out)
 }
 
-/// Packs `library` (the built shared library of `M`) into the `.fmu` at `out`.
-/// Entries are stored in a fixed order with the zip epoch (1980-01-01) as timestamp,
-/// so packing the same library twice gives the same bytes.
-pub fn pack<M: Model>(library: &Path, out: &Path) -> Result<(), String> {
+/// Packs `library` (the built shared library of `M`) into the `.fmu` at `out`, after
+/// checking that it needs nothing beyond the C runtime and, unless `any_glibc`, no glibc
+/// newer than [`elf::GLIBC_FLOOR`]. Entries are stored in a fixed order with the zip
+/// epoch (1980-01-01) as timestamp, so packing the same library twice gives the same
+/// bytes.
+pub fn pack<M: Model>(library: &Path, out: &Path, any_glibc: bool) -> Result<(), String> {
     let xml = render::<M>()?;
     let so =
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    elf::needs(&so)
+        .and_then(|needs| needs.check(any_glibc))
+        .map_err(|e| format!("{}: {e}", library.display()))?;
     let html = documentation::<M>();
     let id = M::INFO.model_identifier;
     let binary = format!("binaries/linux64/{id}.so");
@@ -458,4 +476,16 @@ pub fn pack<M: Model>(library: &Path, out: &Path) -> Result<(), String> {
         ("documentation/index.html", html.as_bytes()),
     ];
     write_zip(&entries, out)
+}
+
+/// The bytes of entry `name` of the zip archive (`.fmu`, `.ssp`) at `archive`.
+pub fn read_entry(archive: &Path, name: &str) -> Result<Vec<u8>, String> {
+    let open =
+        |e: &dyn std::fmt::Display| format!("cannot read {name} of {}: {e}", archive.display());
+    let file = std::fs::File::open(archive).map_err(|e| open(&e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| open(&e))?;
+    let mut entry = zip.by_name(name).map_err(|e| open(&e))?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut entry, &mut bytes).map_err(|e| open(&e))?;
+    Ok(bytes)
 }

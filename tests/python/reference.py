@@ -6,14 +6,16 @@ import csv
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 DIR = Path(__file__).resolve().parents[2] / "target" / "reference"
 
 
 def _require(path):
     if not path.exists():
-        pytest.fail(f"{path} is missing: run cargo run --release -p crane --bin reference -- target/reference")
+        # A plain error, not pytest.fail: the main job (without pytest) reads these too.
+        raise FileNotFoundError(
+            f"{path} is missing: run cargo run --release -p crane --bin reference -- target/reference"
+        )
     return path
 
 

@@ -1,4 +1,11 @@
-"""Each FMU alone in fmpy: the validator finds no problem, and simulate_fmu runs it."""
+"""Each FMU alone in fmpy: the validators find no problem (fmpy's and fmutool's), every
+choice parameter says what its codes mean, and simulate_fmu runs it."""
+
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 from fmpy import read_model_description, simulate_fmu
@@ -10,6 +17,45 @@ H = 1e-3
 def test_validator_finds_no_problem(plant_fmu, controller_fmu):
     for fmu in (plant_fmu, controller_fmu):
         assert validate_fmu(fmu) == [], fmu
+
+
+def test_fmutool_check_finds_no_semantic_error(plant_fmu, controller_fmu):
+    # fmu-manipulation-toolbox's checker: XSD conformity, then its semantic checks.
+    fmutool = Path(sys.executable).parent / "fmutool"
+    for fmu in (plant_fmu, controller_fmu):
+        run = subprocess.run([str(fmutool), "-input", fmu, "-check"], capture_output=True, text=True)
+        out = run.stdout + run.stderr
+        assert run.returncode == 0, out
+        assert "This FMU seems to be compliant with FMI-2.0." in out, out
+        assert "No semantic error against the FMI-2 standard." in out, out
+        flagged = [line for line in out.splitlines() if line.startswith(("ERROR", "WARNING"))]
+        assert flagged == [], flagged
+
+
+def test_choices_are_integers_that_say_what_each_code_means(plant_fmu, controller_fmu):
+    # Integer (not Enumeration: libcosim and Ecos skip those) with min 1, max n, whose
+    # description (what fmpy shows) and declared type's description (which fmpy does not
+    # read) give every code and its meaning.
+    expected = {"disturbance": ["none", "paper"], "law": ["tde_smc", "wu", "lei"],
+                "force_source": ["applied", "own_output"], "wu_reading": ["literal", "product", "split"],
+                "lei_reading": ["gains_on_cart", "gains_on_chi"]}
+    seen = {}
+    for fmu in (plant_fmu, controller_fmu):
+        md = read_model_description(fmu)
+        with zipfile.ZipFile(fmu) as z:
+            xml = ElementTree.fromstring(z.read("modelDescription.xml"))
+        types = {t.get("name"): t.get("description") for t in xml.iter("SimpleType")}
+        for v in md.modelVariables:
+            if v.declaredType is None or v.name not in expected:
+                continue
+            assert v.type == "Integer", v.name
+            items = expected[v.name]
+            assert (int(v.min), int(v.max)) == (1, len(items)), v.name
+            for code, item in enumerate(items, start=1):
+                assert f"{code} = {item}: " in v.description, v.description
+                assert f"{code} = {item}: " in types[v.declaredType.name], v.name
+            seen[v.name] = v.type
+    assert set(seen) == set(expected)
 
 
 def test_model_structure_has_no_direct_feedthrough(plant_fmu, controller_fmu):

@@ -7,6 +7,7 @@
 pub mod c_floor;
 pub mod fuzz;
 pub mod host;
+pub mod standalone;
 pub mod standard;
 
 use crane::paper::{Case, Method};
@@ -24,7 +25,12 @@ pub fn fmu_dir() -> PathBuf {
 
 /// Opens a packaged FMU by model identifier; panics with the fix when it is missing.
 pub fn import(id: &str) -> Fmi2Import {
-    let path = fmu_dir().join(format!("{id}.fmu"));
+    import_from(&fmu_dir(), id)
+}
+
+/// Opens `<dir>/<id>.fmu`; panics with the fix when it is missing.
+pub fn import_from(dir: &std::path::Path, id: &str) -> Fmi2Import {
+    let path = dir.join(format!("{id}.fmu"));
     assert!(
         path.exists(),
         "{} is missing: run scripts/package.sh first",
@@ -56,7 +62,7 @@ pub struct Sample {
 
 const PLANT_OUTPUTS: [&str; 5] = ["x", "v", "theta", "omega", "F_applied"];
 
-fn check<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, String> {
+pub(crate) fn check<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, String> {
     r.map_err(|e| format!("{what}: {e:?}"))
 }
 

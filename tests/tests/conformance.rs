@@ -19,6 +19,7 @@ use crane_fmu_tests::host::{DISCARD, ERROR, HOSTILE, Host, OK, logged};
 use crane_fmu_tests::standard::{STATES, St, TABLE};
 use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
 use fmi::traits::FmiImport;
+use std::collections::HashMap;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 
@@ -399,29 +400,51 @@ fn get_real(host: &Host, c: fmi2Component, name: &str) -> (fmi2Status, f64) {
     (status, value)
 }
 
-/// Real variables with their declared `min` and `max`, read from the FMU's own
-/// `modelDescription.xml`.
-fn declared_ranges(host: &Host) -> Vec<(String, Option<f64>, Option<f64>)> {
+/// The type element of every variable of the FMU's own `modelDescription.xml` (its
+/// tag and attributes, under the variable's name), and the description of every
+/// `<SimpleType>` by name.
+struct Declarations {
+    variables: Vec<(String, String, HashMap<String, String>)>,
+    types: HashMap<String, String>,
+}
+
+fn declarations(host: &Host) -> Declarations {
     use quick_xml::events::Event;
     let xml = std::fs::read_to_string(host.fmu.archive_path().join("modelDescription.xml"))
         .expect("modelDescription.xml");
     let mut reader = quick_xml::Reader::from_str(&xml);
-    let (mut out, mut name) = (Vec::new(), String::new());
+    let mut d = Declarations {
+        variables: Vec::new(),
+        types: HashMap::new(),
+    };
+    let mut name = String::new();
     loop {
         match reader.read_event().expect("well-formed XML") {
             Event::Eof => break,
             Event::Start(e) | Event::Empty(e) => {
-                let attr = |key: &str| {
-                    e.try_get_attribute(key)
-                        .ok()
-                        .flatten()
-                        .map(|a| a.value.to_string())
-                };
-                match e.name().as_ref() {
-                    "ScalarVariable" => name = attr("name").unwrap_or_default(),
-                    "Real" if !name.is_empty() => {
-                        let num = |k: &str| attr(k).map(|v| v.parse::<f64>().unwrap());
-                        out.push((name.clone(), num("min"), num("max")));
+                let attributes: HashMap<String, String> = e
+                    .attributes()
+                    .map(|a| {
+                        let a = a.expect("attribute");
+                        let value = a
+                            .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                            .expect("attribute value")
+                            .into_owned();
+                        (a.key.as_ref().to_string(), value)
+                    })
+                    .collect();
+                let tag = e.name().as_ref().to_string();
+                match tag.as_str() {
+                    "ScalarVariable" => name = attributes["name"].clone(),
+                    "SimpleType" => {
+                        let description = attributes.get("description").cloned();
+                        d.types
+                            .insert(attributes["name"].clone(), description.unwrap_or_default());
+                    }
+                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration"
+                        if !name.is_empty() =>
+                    {
+                        d.variables.push((name.clone(), tag, attributes));
                     }
                     _ => {}
                 }
@@ -429,7 +452,20 @@ fn declared_ranges(host: &Host) -> Vec<(String, Option<f64>, Option<f64>)> {
             _ => {}
         }
     }
-    out
+    d
+}
+
+/// Real variables with their declared `min` and `max`.
+fn declared_ranges(host: &Host) -> Vec<(String, Option<f64>, Option<f64>)> {
+    declarations(host)
+        .variables
+        .into_iter()
+        .filter(|(_, tag, _)| tag == "Real")
+        .map(|(name, _, a)| {
+            let num = |k: &str| a.get(k).map(|v| v.parse::<f64>().unwrap());
+            (name, num("min"), num("max"))
+        })
+        .collect()
 }
 
 #[test]
@@ -473,6 +509,77 @@ fn every_declared_range_is_enforced_with_name_and_range_and_bounds_are_accepted(
     }
     println!("ranges: {checked} out-of-range values refused by name and range");
     assert!(checked >= 20, "only {checked} out-of-range cases");
+}
+
+/// Every choice parameter (an `<Integer>` with a `declaredType`, `min` and `max`; the
+/// representation every master can set, `docs/architecture.md`): an undefined code is
+/// refused with `fmi2Error` and a log line naming the variable, the value and every
+/// allowed code with its meaning (the declared type's description), and nothing is
+/// written, also when it comes with a valid code in the same call.
+#[test]
+fn undefined_codes_are_refused_with_every_code_and_its_meaning() {
+    let mut checked = 0;
+    for s in &SUBJECTS {
+        let host = Host::new(s.id);
+        let d = declarations(&host);
+        let coded: Vec<_> = d
+            .variables
+            .iter()
+            .filter(|(_, tag, a)| tag == "Integer" && a.contains_key("declaredType"))
+            .collect();
+        assert!(!coded.is_empty(), "{}: no choice parameter", s.id);
+        for (name, _, a) in coded {
+            assert!(
+                !d.variables.iter().any(|(_, tag, _)| tag == "Enumeration"),
+                "{}: an <Enumeration> that OSP masters skip",
+                s.id
+            );
+            let int = |k: &str| a[k].parse::<i32>().unwrap();
+            let (min, max, start) = (int("min"), int("max"), int("start"));
+            assert_eq!(min, 1, "{name}");
+            let meanings = &d.types[&a["declaredType"]];
+            for code in 1..=max {
+                assert!(
+                    meanings.contains(&format!("{code} = ")),
+                    "{name}: {meanings}"
+                );
+            }
+            let vr = host.vr(name);
+            for bad in [0, -1, max + 1, i32::MAX, i32::MIN] {
+                let other = if start == max { 1 } else { max };
+                for (vrs, values) in [(vec![vr], vec![bad]), (vec![vr, vr], vec![other, bad])] {
+                    let tag = format!("code-{}-{name}-{bad}-{}", s.id, vrs.len());
+                    let c = host.instantiate(&tag);
+                    // SAFETY: live instance; both arrays hold `vrs.len()` elements.
+                    let status = unsafe {
+                        host.lib
+                            .fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+                    };
+                    assert_eq!(status, ERROR, "{tag}");
+                    let lines = logged(&tag);
+                    assert!(
+                        lines.iter().any(|m| m.contains(&format!("{name} = {bad}"))
+                            && m.contains("allowed")
+                            && m.contains(meanings.as_str())),
+                        "{tag}: {lines:?} should name {name}, {bad} and {meanings}"
+                    );
+                    let mut now = 0;
+                    // SAFETY: live instance (in `error`, where get is allowed), one value.
+                    assert_eq!(unsafe { host.lib.fmi2GetInteger(c, &vr, 1, &mut now) }, OK);
+                    assert_eq!(now, start, "{tag}: a refused set wrote {now}");
+                    // SAFETY: live instance, freed once.
+                    unsafe { host.lib.fmi2FreeInstance(c) };
+                    checked += 1;
+                }
+            }
+        }
+    }
+    println!("codes: {checked} undefined codes refused with every code and its meaning");
+    assert_eq!(
+        checked,
+        5 * 2 * 5,
+        "five choice parameters, five bad codes, two calls each"
+    );
 }
 
 #[test]

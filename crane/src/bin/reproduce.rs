@@ -222,8 +222,8 @@ fn explain_swing_bound(out: &mut String, runs: &[(Case, Method, Outcome)]) {
             "| {} | {:.2} | {:.2} | {paper:.2} | {:.3} |",
             case.name(),
             o.metrics.theta_max_deg,
-            (a_ref / g).atan().to_degrees(),
-            g * paper.to_radians().tan(),
+            libm::atan(a_ref / g).to_degrees(),
+            g * libm::tan(paper.to_radians()),
         );
     }
     let _ = writeln!(
@@ -237,7 +237,7 @@ fn explain_swing_bound(out: &mut String, runs: &[(Case, Method, Outcome)]) {
             .unwrap()
             .metrics;
         let a = reference_peak_acceleration(k_a);
-        let bound = (a / CraneParams::NOMINAL.gravity).atan().to_degrees();
+        let bound = libm::atan(a / CraneParams::NOMINAL.gravity).to_degrees();
         let _ = writeln!(
             out,
             "| {k_a} | {a:.3} | {bound:.2} | {:.2} | {} |",
@@ -472,7 +472,7 @@ fn slowest_pole(case: Case, law: &Law) -> nalgebra::Complex<f64> {
             f_applied: 0.0,
         };
         let (force, integrand) = match law {
-            Law::Wu(wu) => (wu.law(&y, z[4]).0, z[2].sin()),
+            Law::Wu(wu) => (wu.law(&y, z[4]).0, libm::sin(z[2])),
             Law::Lei(lei) => {
                 let (u, _) = lei.outer(&y);
                 (
@@ -532,12 +532,12 @@ fn poles_table(out: &mut String, readings: &[Variant], method: Method) {
                     format!("{:.3}", pole.re)
                 },
                 if pole.re < 0.0 {
-                    format!("{:.2}", 50f64.ln() / -pole.re)
+                    format!("{:.2}", libm::log(50.0) / -pole.re)
                 } else {
                     "unstable".into()
                 },
                 t_s,
-                50f64.ln() / paper,
+                libm::log(50.0) / paper,
             );
         }
     }

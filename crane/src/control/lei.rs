@@ -122,7 +122,7 @@ impl Lei {
             ..
         } = self.params;
         let l = model.cable_length;
-        let (sin, cos) = y.theta.sin_cos();
+        let (sin, cos) = libm::sincos(y.theta);
         let (swing, swing_rate) = (alpha2 * l * sin, alpha2 * l * y.omega * cos);
         let (p, d, s) = match reading {
             LeiReading::GainsOnCart => {

@@ -113,7 +113,7 @@ impl Wu {
             lambda,
             reading,
         } = self.params;
-        let (sin, cos) = y.theta.sin_cos();
+        let (sin, cos) = libm::sincos(y.theta);
         let xi = y.x - p_d - lambda * sin_integral - k_e * sin;
         let xi_dot = y.v - lambda * sin - k_e * y.omega * cos;
         let split_damping = k_d * (k_p * (y.v - lambda * sin) - k_e * y.omega * cos);
@@ -133,7 +133,7 @@ impl Controller for Wu {
     fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
         y.validate()?;
         let dt = self.clock.elapsed(t)?;
-        let sin = y.theta.sin();
+        let sin = libm::sin(y.theta);
         let sin_integral = self.sin_integral.peek(dt, sin);
         let (force, xi) = self.law(y, sin_integral);
         let force = finite_force(force)?;

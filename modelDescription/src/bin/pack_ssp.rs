@@ -1,4 +1,4 @@
-//! Packs the closed loop as an SSP: `cargo run --release -p model-description --example
+//! Packs the closed loop as an SSP: `cargo run --release -p model-description --bin
 //! pack_ssp -- <SystemStructure.ssd> <out.ssp> <fmu>...`.
 
 use std::path::Path;

@@ -1,5 +1,0 @@
-//! Packs the controller FMU: `cargo run --release -p fmu-controller --example pack_controller -- <libfmu_controller.so> <out.fmu>`.
-
-fn main() {
-    model_description::cli::<fmu_controller::ControllerFmu>();
-}

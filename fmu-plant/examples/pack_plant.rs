@@ -1,5 +1,0 @@
-//! Packs the plant FMU: `cargo run --release -p fmu-plant --example pack_plant -- <libfmu_plant.so> <out.fmu>`.
-
-fn main() {
-    model_description::cli::<fmu_plant::PlantFmu>();
-}

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# FMI cross-check evidence: writes the cross-check vendor tree under target/cross-check/
+# (fmus/2.0/cs/linux64/crane-fmu/<version>/<model>/ with the FMU, its reference, inputs,
+# options and ReadMe.txt; results/2.0/cs/linux64/<importer>/<version>/crane-fmu/<version>/
+# <model>/ with <model>_out.csv and passed) for the importers fmpy, rust-fmi (the fmi
+# crate, target/release/run-fmu) and libcosim, checks every result with fmpy's signal
+# validation and the whole tree with fmpy.cross_check.validate_vendor_repo, and prints
+# the verdicts. Fails on any problem. Needs target/fmu (scripts/package.sh).
+# Usage: scripts/cross-check.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PY=$(scripts/python-env.sh tests)
+cargo run --quiet --release -p crane --bin reference -- target/reference
+cargo build --quiet --release -p crane-fmu-tests --bin run-fmu
+"$PY" tests/python/cross_check.py target/cross-check target/release/run-fmu

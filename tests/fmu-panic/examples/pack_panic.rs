@@ -1,5 +1,0 @@
-//! Packs the test-only FMU: `cargo run --release -p fmu-panic --example pack_panic -- <libfmu_panic.so> <out.fmu>`.
-
-fn main() {
-    model_description::cli::<fmu_panic::PanicFmu>();
-}
