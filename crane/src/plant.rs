@@ -522,6 +522,65 @@ mod tests {
         assert!(out.d1 != 0.0 && out.d2 != 0.0);
     }
 
+    /// The power balance `dE/dt = (F + d1) ẋ + d2 θ̇` along a driven, disturbed run, with
+    /// `E` and `d1, d2` written out here from the module's equations, not taken from the
+    /// code under test: the work of the force and the disturbances over each step
+    /// (Simpson's rule over the step's two halves) equals the change of energy. A sign
+    /// or a coefficient wrong in any term of `d1` or `d2` breaks it.
+    #[test]
+    fn the_power_balance_holds_with_the_documented_disturbance() {
+        let p = CraneParams::NOMINAL;
+        let (big_m, m, l, g) = (p.cart_mass, p.payload_mass, p.cable_length, p.gravity);
+        let energy = |s: &State| {
+            let (v, w, c) = (s.v, s.omega, libm::cos(s.theta));
+            0.5 * (big_m + m) * v * v
+                + m * l * v * w * c
+                + 0.5 * m * l * l * w * w
+                + m * g * l * (1.0 - c)
+        };
+        // d1 = −(5.5 ẋ + 5 tanh(50 ẋ) + 2 ẋ|ẋ| + 0.5 L θ̇ cosθ), d2 = −0.5 L (ẋ cosθ + L θ̇).
+        let power = |s: &State, force: f64| {
+            let (v, w, c) = (s.v, s.omega, libm::cos(s.theta));
+            let d1 = -(5.5 * v + 5.0 * libm::tanh(50.0 * v) + 2.0 * v * v.abs() + 0.5 * l * w * c);
+            let d2 = -0.5 * l * (v * c + l * w);
+            (force + d1) * v + d2 * w
+        };
+        let mut plant = Plant::new(PlantConfig {
+            disturbance: DisturbanceModel::Paper,
+            h_max: 1e-5,
+            initial: State {
+                x: 0.0,
+                v: -0.3,
+                theta: 0.25,
+                omega: -0.4,
+            },
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        let h = 2e-4;
+        let (mut energy_change, mut work, mut worst) = (0.0, 0.0, 0.0_f64);
+        for k in 0..10_000 {
+            // A force that reverses the cart (ẋ crosses 0, where tanh is steep) and swings it.
+            let force = 60.0 * libm::sin(k as f64 * h * 3.0) + 15.0;
+            let s0 = *plant.state();
+            plant.step(force, h / 2.0).unwrap();
+            let s1 = *plant.state();
+            plant.step(force, h / 2.0).unwrap();
+            let s2 = *plant.state();
+            let de = energy(&s2) - energy(&s0);
+            let dw = h / 6.0 * (power(&s0, force) + 4.0 * power(&s1, force) + power(&s2, force));
+            energy_change += de;
+            work += dw;
+            worst = worst.max((de - dw).abs());
+        }
+        let moved = plant.state().x;
+        assert!(moved.abs() > 0.1, "the cart must move: x = {moved}");
+        assert!(
+            (energy_change - work).abs() < 1e-6 * work.abs().max(1.0) && worst < 1e-7,
+            "energy changed by {energy_change} J, work {work} J, worst step {worst:e} J"
+        );
+    }
+
     #[test]
     fn bad_configuration_and_inputs_are_refused_and_lose_nothing() {
         let bad = |f: fn(&mut PlantConfig)| {

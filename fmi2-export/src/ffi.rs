@@ -784,14 +784,20 @@ pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call, name: &str) ->
     }
 }
 
-/// `fmi2Get{,Integer,String}Status`: no asynchronous steps, so nothing to report.
+/// `fmi2Get{,Integer,String}Status`: no asynchronous steps, so nothing to report
+/// (`value` must still be a writable pointer; it is left as it is).
 ///
 /// # Safety
-/// `c` is null or a live component of model `M`.
-pub unsafe fn get_status_discard<M: Model>(c: Fmi2Component, name: &str) -> Fmi2Status {
+/// `c` is null or a live component of model `M`; `value` is null or writable.
+pub unsafe fn get_status_discard<M: Model, T>(
+    c: Fmi2Component,
+    name: &str,
+    value: *mut T,
+) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guard::<M>(c, Call::GetStatus, name, |comp| {
+            slice_mut(value, 1, "value")?;
             comp.log(
                 FMI2_DISCARD,
                 1,
@@ -1156,9 +1162,9 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
-                _value: *mut Fmi2Status,
+                value: *mut Fmi2Status,
             ) -> Fmi2Status {
-                unsafe { get_status_discard::<M>(c, "fmi2GetStatus") }
+                unsafe { get_status_discard::<M, _>(c, "fmi2GetStatus", value) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -1172,9 +1178,9 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
-                _value: *mut Fmi2Integer,
+                value: *mut Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { get_status_discard::<M>(c, "fmi2GetIntegerStatus") }
+                unsafe { get_status_discard::<M, _>(c, "fmi2GetIntegerStatus", value) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -1188,9 +1194,9 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetStringStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
-                _value: *mut Fmi2String,
+                value: *mut Fmi2String,
             ) -> Fmi2Status {
-                unsafe { get_status_discard::<M>(c, "fmi2GetStringStatus") }
+                unsafe { get_status_discard::<M, _>(c, "fmi2GetStringStatus", value) }
             }
             // Model Exchange: exported for hosts that bind every symbol; never allowed here.
             #[unsafe(no_mangle)]

@@ -23,3 +23,20 @@ fn the_library_guid_is_the_xml_guid() {
     let guid = fmi2_export::guid::<PlantFmu>();
     assert!(rendered.contains(&format!("guid=\"{guid}\"")));
 }
+
+#[test]
+fn packing_twice_gives_the_bytes_of_the_shipped_fmu() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let library = format!("{root}/target/x86_64-unknown-linux-gnu/ship/libfmu_plant.so");
+    let so = std::fs::read(&library)
+        .unwrap_or_else(|e| panic!("{library}: {e}: run scripts/package.sh"));
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let once = model_description::fmu_bytes::<PlantFmu>(&so, dir, false).unwrap();
+    let twice = model_description::fmu_bytes::<PlantFmu>(&so, dir, false).unwrap();
+    assert!(once == twice, "two packings differ");
+    let shipped = std::fs::read(format!("{root}/target/fmu/fmu_plant.fmu")).unwrap();
+    assert!(
+        once == shipped,
+        "target/fmu/fmu_plant.fmu is not what packing its library gives: run scripts/package.sh"
+    );
+}

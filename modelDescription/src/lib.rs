@@ -16,6 +16,7 @@
 //!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.
 
 pub mod elf;
+pub mod sources;
 
 use fmi2_export::Model;
 use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
@@ -394,21 +395,28 @@ pub fn documentation<M: Model>() -> String {
     )
 }
 
-/// The command line of the `pack_*` examples: `<library.so> <out.fmu>` packs a library
-/// that meets the portable floor ([`elf`]); `--any-glibc <library.so> <out.fmu>` packs
-/// one linked against this host's glibc (the benchmarks' comparison build only);
-/// `--xml <out.xml>` writes the XML alone.
-pub fn cli<M: Model>() {
+/// The command line of the packing binaries (`src/bin/pack_*.rs` of each model crate,
+/// which pass their crate's directory): `<library.so> <out.fmu>` packs a library that
+/// meets the portable floor ([`elf`]); `--any-glibc <library.so> <out.fmu>` packs one
+/// linked against this host's glibc (the benchmarks' comparison build only);
+/// `--xml <out.xml>` writes the XML alone; `--check <file.fmu>` fails unless the `.fmu`
+/// was packed from the sources now in the workspace ([`sources`]).
+pub fn cli<M: Model>(model_dir: &str) {
+    let model_dir = Path::new(model_dir);
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.as_slice() {
         [flag, xml] if flag == "--xml" => render::<M>().and_then(|text| {
             std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
         }),
+        [flag, fmu] if flag == "--check" => sources::check_current(Path::new(fmu), model_dir),
         [flag, library, out] if flag == "--any-glibc" => {
-            pack::<M>(Path::new(library), Path::new(out), true)
+            pack::<M>(Path::new(library), Path::new(out), model_dir, true)
         }
-        [library, out] => pack::<M>(Path::new(library), Path::new(out), false),
-        _ => Err("usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml>".into()),
+        [library, out] => pack::<M>(Path::new(library), Path::new(out), model_dir, false),
+        _ => Err(
+            "usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml> | --check <file.fmu>"
+                .into(),
+        ),
     };
     if let Err(e) = result {
         eprintln!("{e}");
@@ -416,9 +424,18 @@ pub fn cli<M: Model>() {
     }
 }
 
-/// Writes a zip of `entries` (name, bytes) in the given order, with the zip epoch
+/// Writes `bytes` to `out`, making its directory.
+fn write_file(out: &Path, bytes: &[u8]) -> Result<(), String> {
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, bytes).map_err(|e| format!("cannot write {}: {e}", out.display()))
+}
+
+/// The zip of `entries` (name, bytes) in the given order, with the zip epoch
 /// (1980-01-01) as every timestamp: the same entries give the same bytes.
-fn write_zip(entries: &[(&str, &[u8])], out: &Path) -> Result<(), String> {
+fn zip_bytes(entries: &[(&str, &[u8])]) -> Result<Vec<u8>, String> {
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -428,12 +445,7 @@ fn write_zip(entries: &[(&str, &[u8])], out: &Path) -> Result<(), String> {
         zip.start_file(*name, options).map_err(|e| e.to_string())?;
         zip.write_all(bytes).map_err(|e| e.to_string())?;
     }
-    let bytes = zip.finish().map_err(|e| e.to_string())?.into_inner();
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    }
-    std::fs::write(out, bytes).map_err(|e| format!("cannot write {}: {e}", out.display()))
+    Ok(zip.finish().map_err(|e| e.to_string())?.into_inner())
 }
 
 /// Packs the SSP `out`: `SystemStructure.ssd` and the FMUs under `resources/`.
@@ -452,30 +464,47 @@ pub fn pack_ssp(ssd: &Path, fmus: &[&Path], out: &Path) -> Result<(), String> {
         .collect::<Result<_, String>>()?;
     let mut entries: Vec<(&str, &[u8])> = vec![("SystemStructure.ssd", &ssd)];
     entries.extend(fmus.iter().map(|(n, b)| (n.as_str(), b.as_slice())));
-    write_zip(&entries, out)
+    write_file(out, &zip_bytes(&entries)?)
 }
 
-/// Packs `library` (the built shared library of `M`) into the `.fmu` at `out`, after
-/// checking that it needs nothing beyond the C runtime and, unless `any_glibc`, no glibc
-/// newer than [`elf::GLIBC_FLOOR`]. Entries are stored in a fixed order with the zip
-/// epoch (1980-01-01) as timestamp, so packing the same library twice gives the same
-/// bytes.
-pub fn pack<M: Model>(library: &Path, out: &Path, any_glibc: bool) -> Result<(), String> {
-    let xml = render::<M>()?;
+/// Packs `library` (the built shared library of `M`, whose crate is at `model_dir`)
+/// into the `.fmu` at `out` ([`fmu_bytes`]).
+pub fn pack<M: Model>(
+    library: &Path,
+    out: &Path,
+    model_dir: &Path,
+    any_glibc: bool,
+) -> Result<(), String> {
     let so =
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    elf::needs(&so)
-        .and_then(|needs| needs.check(any_glibc))
+    let bytes = fmu_bytes::<M>(&so, model_dir, any_glibc)
         .map_err(|e| format!("{}: {e}", library.display()))?;
+    write_file(out, &bytes)
+}
+
+/// The `.fmu` of model `M` (crate at `model_dir`) around the library `so`, after
+/// checking that the library needs nothing beyond the C runtime and, unless
+/// `any_glibc`, no glibc newer than [`elf::GLIBC_FLOOR`]; with the digest of the sources
+/// it was built from ([`sources::ENTRY`]). Entries are stored in a fixed order with the
+/// zip epoch (1980-01-01) as timestamp, so the same library gives the same bytes.
+pub fn fmu_bytes<M: Model>(
+    so: &[u8],
+    model_dir: &Path,
+    any_glibc: bool,
+) -> Result<Vec<u8>, String> {
+    elf::needs(so).and_then(|needs| needs.check(any_glibc))?;
+    let xml = render::<M>()?;
     let html = documentation::<M>();
+    let built_from = sources::digest(model_dir)?;
     let id = M::INFO.model_identifier;
     let binary = format!("binaries/linux64/{id}.so");
-    let entries: [(&str, &[u8]); 3] = [
+    let entries: [(&str, &[u8]); 4] = [
         ("modelDescription.xml", xml.as_bytes()),
-        (&binary, &so),
+        (&binary, so),
         ("documentation/index.html", html.as_bytes()),
+        (sources::ENTRY, built_from.as_bytes()),
     ];
-    write_zip(&entries, out)
+    zip_bytes(&entries)
 }
 
 /// The bytes of entry `name` of the zip archive (`.fmu`, `.ssp`) at `archive`.

@@ -1,6 +1,8 @@
-"""Both masters over the packaged FMUs reproduce the Rust reference runner: the
-Gauss–Seidel master its Gauss–Seidel mode, the SSP run (Jacobi) its Jacobi mode, for
-every load case and law. The expected values come from the runner, never typed in."""
+"""Both masters over the packaged FMUs reproduce the Rust reference runner for every
+load case and law: the Gauss–Seidel master its Gauss–Seidel mode bit for bit (every
+sample of every signal equal), the SSP run (Jacobi) its Jacobi mode to 1e-9 m (fmpy's
+SSP loop accumulates `time += h`). The expected values come from the runner, never typed
+in."""
 
 import numpy as np
 import pytest
@@ -24,8 +26,10 @@ def assert_metrics_equal(ours, expected):
 def test_gauss_seidel_master_equals_the_runner(case, method):
     r = run_gauss_seidel(case, method)
     ref = reference.trace(case, method, "gs")
-    assert np.max(np.abs(r["x"] - ref["x"])) <= 1e-9
-    assert np.nanmax(np.abs(r["F"] - ref["F"])) <= 1e-9
+    assert r.dtype.names == ref.dtype.names
+    for name in r.dtype.names:
+        # F and x_ref at t_N are NaN in both (never computed).
+        assert np.array_equal(r[name], ref[name], equal_nan=True), name
     assert_metrics_equal(metrics(r["t"], r["x"], r["theta"], band(case)), reference.metrics(case, method, "gs"))
 
 

@@ -4,12 +4,18 @@
 //! NaN, ±∞, denormals, huge values, wrong times, `h ≤ 0`, NULL arrays with `n > 0`,
 //! freed or foreign FMU states, corrupted serialized bytes, double frees).
 //!
-//! An oracle shadows each instance's state machine and checks after every call:
-//! the status is `fmi2OK`, `fmi2Discard` or `fmi2Error` (never `fmi2Warning`,
-//! `fmi2Pending` or `fmi2Fatal`; `fmi2DoStep` never `fmi2Discard`); a call the
-//! standard's table (`crane_fmu_tests::standard`) does not allow in the shadowed state
-//! returns `fmi2Error`; after an `fmi2OK` step every output is finite; and the process
-//! survives. Every crash the fuzzer found became a regression test (see the closing
+//! An oracle shadows each instance's state machine, its next communication point and
+//! its stop time, and checks after every call: the status is `fmi2OK`, `fmi2Discard`
+//! or `fmi2Error` (never `fmi2Warning`, `fmi2Pending` or `fmi2Fatal`; `fmi2DoStep`
+//! never `fmi2Discard`); a call the standard's table (`crane_fmu_tests::standard`)
+//! does not allow in the shadowed state returns `fmi2Error`; a step from another time
+//! than the shadowed one, with `h ≤ 0`, or past the shadowed stop time returns
+//! `fmi2Error`; after an `fmi2OK` step every output is finite and
+//! `fmi2LastSuccessfulTime` is `t + h`; and the process survives. Now and then (a
+//! *twin check*) the instance's state is serialized and deserialized into a fresh twin,
+//! both take the same step (half the time, where a stop time is set, one that passes
+//! it), and their statuses, every output and `fmi2LastSuccessfulTime` must be equal bit
+//! for bit. Every crash the fuzzer found became a regression test (see the closing
 //! note of the hostile-hosts issue and `conformance.rs`).
 //!
 //! The seed fixes the calls and arguments; which outcomes follow can also depend on
@@ -127,6 +133,13 @@ pub struct Tally {
     pub instances: u64,
     /// Calls made in each shadowed state (instantiated … error).
     pub visits: [u64; 5],
+    /// Steps the shadow said must be refused (wrong time, `h ≤ 0`, past the stop time),
+    /// and were.
+    pub predicted_refusals: u64,
+    /// Of those, steps refused for passing the shadowed stop time.
+    pub past_stop: u64,
+    /// Twin checks: a deserialized twin and the original took the same step alike.
+    pub twins: u64,
 }
 
 impl std::fmt::Display for Tally {
@@ -134,14 +147,18 @@ impl std::fmt::Display for Tally {
         write!(
             f,
             "{} calls ({} OK, {} Discard, {} Error), {} OK steps, {} instances; calls per \
-             state (instantiated, initialization mode, step complete, terminated, error): {:?}",
+             state (instantiated, initialization mode, step complete, terminated, error): {:?}; \
+             {} refusals predicted by the shadow ({} past the stop time), {} twin checks",
             self.calls,
             self.ok,
             self.discard,
             self.error,
             self.steps_ok,
             self.instances,
-            self.visits
+            self.visits,
+            self.predicted_refusals,
+            self.past_stop,
+            self.twins
         )
     }
 }
@@ -229,6 +246,12 @@ impl Fuzzer {
         }
         let i = self.rng.below(s.live.len());
         let before = s.live[i].shadow;
+        if let Some(shadow @ (St::StepComplete, ..)) = before
+            && self.rng.chance(2)
+        {
+            self.twin_check(s, i, shadow);
+            return;
+        }
         // Most calls (85 %) move the state machine on with valid arguments, so that every
         // state is visited often; the rest are any function with any arguments.
         self.careful = before.is_some() && self.rng.chance(85);
@@ -397,7 +420,7 @@ impl Fuzzer {
                     } else {
                         self.value()
                     };
-                    let defined = !self.careful && self.rng.chance(20);
+                    let defined = self.rng.chance(30);
                     let stop = start + 10.0 * self.value().abs();
                     let status =
                         lib.fmi2SetupExperiment(c, 0, 0.0, start, i32::from(defined), stop);
@@ -588,7 +611,26 @@ impl Fuzzer {
                         status == OK || status == ERROR,
                         "fmi2DoStep returned {status}"
                     );
+                    if shadow.is_some() && state == St::StepComplete {
+                        let off_time = !(t.is_finite() && (t - time).abs() <= tolerance(time));
+                        let bad_h = !(h.is_finite() && h > 0.0);
+                        let past_stop = stop.is_some_and(|stop| t + h > stop + tolerance(stop));
+                        if off_time || bad_h || past_stop {
+                            assert_eq!(
+                                status, ERROR,
+                                "a step from {t} s by {h} s (expected {time} s, stop {stop:?})"
+                            );
+                            self.tally.predicted_refusals += 1;
+                            self.tally.past_stop += u64::from(past_stop && !off_time && !bad_h);
+                        }
+                    }
                     if status == OK {
+                        let mut last = f64::NAN;
+                        assert_eq!(
+                            lib.fmi2GetRealStatus(c, LAST_SUCCESSFUL_TIME, &mut last),
+                            OK
+                        );
+                        assert_eq!(last, t + h, "fmi2LastSuccessfulTime after a step");
                         self.tally.steps_ok += 1;
                         let mut y = [0.0; 16];
                         let k = s.outputs.len().min(16);
@@ -651,6 +693,99 @@ impl Fuzzer {
         }
     }
 }
+
+impl Fuzzer {
+    /// The twin check of the module docs on instance `i`, shadowed as `shadow` (step
+    /// complete): the original takes the step as a call of the run, the twin as the
+    /// oracle's.
+    fn twin_check(&mut self, s: &mut Subject, i: usize, shadow: (St, f64, Option<f64>)) {
+        let (_, time, stop) = shadow;
+        let c = s.live[i].c;
+        let lib = &s.host.lib;
+        let name = format!("twin-{}-{}", s.id, s.made);
+        s.made += 1;
+        // Half the time, where a stop time is set, a step that passes it.
+        let h = match stop {
+            Some(stop) if self.rng.chance(50) => stop - time + 1e-3 * (1.0 + self.rng.unit()),
+            _ => 10f64.powf(-6.0 + 4.0 * self.rng.unit()),
+        };
+        // SAFETY: `c` is live, `twin` is live from its instantiation to its free; every
+        // array holds what is passed with it; the FMU states are this library's own.
+        let (status, twin_status) = unsafe {
+            let mut state = null_mut();
+            assert_eq!(lib.fmi2GetFMUstate(c, &mut state), OK);
+            let mut size = 0usize;
+            assert_eq!(lib.fmi2SerializedFMUstateSize(c, state, &mut size), OK);
+            let mut bytes = vec![0u8; size];
+            assert_eq!(
+                lib.fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size),
+                OK
+            );
+            assert_eq!(lib.fmi2FreeFMUstate(c, &mut state), OK);
+            let twin = s.host.instantiate(&name);
+            assert!(!twin.is_null(), "twin instantiate");
+            let mut restored = null_mut();
+            assert_eq!(
+                lib.fmi2DeSerializeFMUstate(twin, bytes.as_ptr().cast(), size, &mut restored),
+                OK
+            );
+            assert_eq!(lib.fmi2SetFMUstate(twin, restored), OK);
+            let status = lib.fmi2DoStep(c, time, h, 1);
+            let twin_status = lib.fmi2DoStep(twin, time, h, 1);
+            // Every output; after an OK step also fmi2LastSuccessfulTime (not allowed in
+            // the error state a refused step leaves).
+            let read = |c| {
+                let mut y = vec![0.0; s.outputs.len()];
+                assert_eq!(
+                    lib.fmi2GetReal(c, s.outputs.as_ptr(), y.len(), y.as_mut_ptr()),
+                    OK
+                );
+                if status == OK {
+                    let mut last = f64::NAN;
+                    assert_eq!(
+                        lib.fmi2GetRealStatus(c, LAST_SUCCESSFUL_TIME, &mut last),
+                        OK
+                    );
+                    y.push(last);
+                }
+                y.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            };
+            assert!(
+                status == twin_status && read(c) == read(twin),
+                "{}: the deserialized twin and the original differ after a step from {time} s \
+                 by {h} s (stop {stop:?}): statuses {status}, {twin_status}",
+                s.id
+            );
+            lib.fmi2FreeInstance(twin);
+            (status, twin_status)
+        };
+        forget_logs(&name);
+        assert_eq!(status, twin_status);
+        if stop.is_some_and(|stop| time + h > stop + tolerance(stop)) {
+            assert_eq!(status, ERROR, "a step past the stop time {stop:?}");
+            self.tally.predicted_refusals += 1;
+            self.tally.past_stop += 1;
+        }
+        self.record(status, "fmi2DoStep");
+        self.tally.visits[St::StepComplete.column()] += 1;
+        self.tally.twins += 1;
+        s.live[i].shadow = Some(if status == OK {
+            self.tally.steps_ok += 1;
+            (St::StepComplete, time + h, stop)
+        } else {
+            (St::Error, time, stop)
+        });
+    }
+}
+
+/// The FMU's tolerance on communication points and the stop time (relative 1e-9).
+fn tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// `fmi2LastSuccessfulTime`.
+const LAST_SUCCESSFUL_TIME: binding::fmi2StatusKind =
+    binding::fmi2StatusKind_fmi2LastSuccessfulTime;
 
 /// Runs `budget` random calls from `seed` over both packaged FMUs; panics at the first
 /// broken property.

@@ -62,10 +62,10 @@ impl Host {
 
     /// Loads the test-only `target/fmu-test/fmu_panic.fmu` (see `tests/fmu-panic`).
     pub fn panic_fmu() -> Self {
-        Self::from_path(
-            &crate::fmu_dir().join("../fmu-test/fmu_panic.fmu"),
-            "fmu_panic",
-        )
+        let path = crate::fmu_dir().join("../fmu-test/fmu_panic.fmu");
+        let host = Self::from_path(&path, "fmu_panic");
+        crate::assert_current(&path, "fmu_panic");
+        host
     }
 
     /// Loads the FMU at `path`.

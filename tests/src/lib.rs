@@ -23,9 +23,25 @@ pub fn fmu_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu")
 }
 
-/// Opens a packaged FMU by model identifier; panics with the fix when it is missing.
+/// Opens a packaged FMU by model identifier; panics with the fix when it is missing or
+/// was packed from other sources than those of this checkout.
 pub fn import(id: &str) -> Fmi2Import {
-    import_from(&fmu_dir(), id)
+    let fmu = import_from(&fmu_dir(), id);
+    assert_current(&fmu_dir().join(format!("{id}.fmu")), id);
+    fmu
+}
+
+/// Panics with "run scripts/package.sh" unless `fmu` (model `id`) was packed from the
+/// sources now in this workspace (`model_description::sources`).
+pub fn assert_current(fmu: &std::path::Path, id: &str) {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let crate_dir = match id {
+        "fmu_panic" => root.join("tests/fmu-panic"),
+        _ => root.join(id.replace('_', "-")),
+    };
+    if let Err(e) = model_description::sources::check_current(fmu, &crate_dir) {
+        panic!("{e}");
+    }
 }
 
 /// Opens `<dir>/<id>.fmu`; panics with the fix when it is missing.

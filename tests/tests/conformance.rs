@@ -723,6 +723,11 @@ fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
             let statuses = step_and_check(&plant, c, &tag, &plant_outputs, 200);
             if value.is_nan() || value.is_infinite() {
                 assert_eq!(statuses, [ERROR], "{tag}");
+            } else if value.abs() <= 10.0 {
+                assert!(
+                    !statuses.contains(&ERROR),
+                    "{tag}: a moderate input refused"
+                );
             }
             tally[usize::from(statuses.contains(&ERROR))] += 1;
             // SAFETY: live instance, freed once.
@@ -763,6 +768,11 @@ fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
                 let statuses = step_and_check(&controller, c, &tag, &controller_outputs, 50);
                 if value.is_nan() || value.is_infinite() {
                     assert_eq!(statuses, [ERROR], "{tag}");
+                } else if value.abs() <= 10.0 {
+                    assert!(
+                        !statuses.contains(&ERROR),
+                        "{tag}: a moderate input refused"
+                    );
                 }
                 tally[usize::from(statuses.contains(&ERROR))] += 1;
                 // SAFETY: live instance, freed once.
@@ -776,6 +786,18 @@ fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
         tally[0],
         tally[1]
     );
+    // Every run ended one of the two ways: 3 plant inputs and 3 laws × 5 controller inputs
+    // with each of the 14 hostile values, 4 initial conditions with the 11 finite ones.
+    let non_finite = HOSTILE.iter().filter(|v| !v.is_finite()).count();
+    assert_eq!(
+        tally[0] + tally[1],
+        (3 + 15) * HOSTILE.len() + 4 * (14 - non_finite)
+    );
+    // Each non-finite input was refused, each moderate one ran through (asserted per run
+    // above): at least that many of each.
+    let moderate = HOSTILE.iter().filter(|v| v.abs() <= 10.0).count();
+    assert!(tally[1] >= 18 * non_finite, "{tally:?}");
+    assert!(tally[0] >= 18 * moderate, "{tally:?}");
 }
 
 #[test]
@@ -966,58 +988,271 @@ fn null_everywhere_is_an_error_never_a_crash() {
             }),
         ]
     };
-    // Every array or pointer argument NULL with n > 0, on a live instance in a state
-    // where the call is allowed (step complete).
+    // Every array or pointer argument NULL (with n > 0), on a live instance in step
+    // complete, with the fragment its log line must hold: "is NULL" where the FMU checks
+    // the pointer; the reason it refuses first where it never reads the argument (no
+    // String variables; a capability it lacks).
     // SAFETY (every entry): the FMU must refuse the NULL pointer before any read.
-    let null_args: [(&str, Call); 17] = unsafe {
+    let null_args: [(&str, Call, &str); 48] = unsafe {
         [
-            ("categories", |l, c| l.fmi2SetDebugLogging(c, 1, 2, null())),
-            ("GetReal vr", |l, c| {
-                l.fmi2GetReal(c, null(), 2, [0.0; 2].as_mut_ptr())
-            }),
-            ("GetReal value", |l, c| {
-                l.fmi2GetReal(c, [20, 21].as_ptr(), 2, null_mut())
-            }),
-            ("GetInteger vr", |l, c| {
-                l.fmi2GetInteger(c, null(), 1, &mut 0)
-            }),
-            ("GetInteger value", |l, c| {
-                l.fmi2GetInteger(c, &4, 1, null_mut())
-            }),
-            ("GetBoolean vr", |l, c| {
-                l.fmi2GetBoolean(c, null(), 1, &mut 0)
-            }),
-            ("GetString vr", |l, c| {
-                l.fmi2GetString(c, null(), 1, &mut null())
-            }),
-            ("SetReal vr", |l, c| l.fmi2SetReal(c, null(), 1, &1.0)),
-            ("SetReal value", |l, c| l.fmi2SetReal(c, &10, 1, null())),
-            ("SetInteger vr", |l, c| l.fmi2SetInteger(c, null(), 1, &1)),
-            ("SetBoolean vr", |l, c| l.fmi2SetBoolean(c, null(), 1, &1)),
-            ("SetString vr", |l, c| {
-                l.fmi2SetString(c, null(), 1, &c"x".as_ptr())
-            }),
-            ("GetFMUstate pointer", |l, c| {
-                l.fmi2GetFMUstate(c, null_mut())
-            }),
-            ("SerializedFMUstateSize size", |l, c| {
-                let mut s = null_mut();
-                assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
-                l.fmi2SerializedFMUstateSize(c, s, null_mut())
-            }),
-            ("SerializeFMUstate bytes", |l, c| {
-                let mut s = null_mut();
-                assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
-                let mut size = 0;
-                assert_eq!(l.fmi2SerializedFMUstateSize(c, s, &mut size), OK);
-                l.fmi2SerializeFMUstate(c, s, null_mut(), size)
-            }),
-            ("DeSerializeFMUstate bytes", |l, c| {
-                l.fmi2DeSerializeFMUstate(c, null(), 64, &mut null_mut())
-            }),
-            ("GetRealStatus value", |l, c| {
-                l.fmi2GetRealStatus(c, 2, null_mut())
-            }),
+            (
+                "SetDebugLogging categories",
+                |l, c| l.fmi2SetDebugLogging(c, 1, 2, null()),
+                "is NULL",
+            ),
+            (
+                "GetReal vr",
+                |l, c| l.fmi2GetReal(c, null(), 2, [0.0; 2].as_mut_ptr()),
+                "is NULL",
+            ),
+            (
+                "GetReal value",
+                |l, c| l.fmi2GetReal(c, [20, 21].as_ptr(), 2, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetInteger vr",
+                |l, c| l.fmi2GetInteger(c, null(), 1, &mut 0),
+                "is NULL",
+            ),
+            (
+                "GetInteger value",
+                |l, c| l.fmi2GetInteger(c, &4, 1, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetBoolean vr",
+                |l, c| l.fmi2GetBoolean(c, null(), 1, &mut 0),
+                "is NULL",
+            ),
+            (
+                "GetBoolean value",
+                |l, c| l.fmi2GetBoolean(c, &4, 1, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetString vr",
+                |l, c| l.fmi2GetString(c, null(), 1, &mut null()),
+                "is NULL",
+            ),
+            (
+                "GetString value",
+                |l, c| l.fmi2GetString(c, &4, 1, null_mut()),
+                "unknown value reference 4",
+            ),
+            (
+                "SetReal vr",
+                |l, c| l.fmi2SetReal(c, null(), 1, &1.0),
+                "is NULL",
+            ),
+            (
+                "SetReal value",
+                |l, c| l.fmi2SetReal(c, &10, 1, null()),
+                "is NULL",
+            ),
+            (
+                "SetInteger vr",
+                |l, c| l.fmi2SetInteger(c, null(), 1, &1),
+                "is NULL",
+            ),
+            (
+                "SetInteger value",
+                |l, c| l.fmi2SetInteger(c, &4, 1, null()),
+                "is NULL",
+            ),
+            (
+                "SetBoolean vr",
+                |l, c| l.fmi2SetBoolean(c, null(), 1, &1),
+                "is NULL",
+            ),
+            (
+                "SetBoolean value",
+                |l, c| l.fmi2SetBoolean(c, &4, 1, null()),
+                "is NULL",
+            ),
+            (
+                "SetString vr",
+                |l, c| l.fmi2SetString(c, null(), 1, &c"x".as_ptr()),
+                "is NULL",
+            ),
+            (
+                "SetString value",
+                |l, c| l.fmi2SetString(c, &4, 1, null()),
+                "unknown value reference 4",
+            ),
+            (
+                "GetFMUstate FMUstate",
+                |l, c| l.fmi2GetFMUstate(c, null_mut()),
+                "is NULL",
+            ),
+            (
+                "SetFMUstate FMUstate",
+                |l, c| l.fmi2SetFMUstate(c, null_mut()),
+                "is NULL",
+            ),
+            (
+                "SerializedFMUstateSize FMUstate",
+                |l, c| l.fmi2SerializedFMUstateSize(c, null_mut(), &mut 0),
+                "is NULL",
+            ),
+            (
+                "SerializedFMUstateSize size",
+                |l, c| {
+                    let mut s = null_mut();
+                    assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
+                    l.fmi2SerializedFMUstateSize(c, s, null_mut())
+                },
+                "is NULL",
+            ),
+            (
+                "SerializeFMUstate FMUstate",
+                |l, c| l.fmi2SerializeFMUstate(c, null_mut(), [0; 8].as_mut_ptr(), 8),
+                "is NULL",
+            ),
+            (
+                "SerializeFMUstate serializedState",
+                |l, c| {
+                    let mut s = null_mut();
+                    assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
+                    let mut size = 0;
+                    assert_eq!(l.fmi2SerializedFMUstateSize(c, s, &mut size), OK);
+                    l.fmi2SerializeFMUstate(c, s, null_mut(), size)
+                },
+                "is NULL",
+            ),
+            (
+                "DeSerializeFMUstate serializedState",
+                |l, c| l.fmi2DeSerializeFMUstate(c, null(), 64, &mut null_mut()),
+                "is NULL",
+            ),
+            (
+                "DeSerializeFMUstate FMUstate",
+                |l, c| {
+                    let mut s = null_mut();
+                    assert_eq!(l.fmi2GetFMUstate(c, &mut s), OK);
+                    let mut size = 0;
+                    assert_eq!(l.fmi2SerializedFMUstateSize(c, s, &mut size), OK);
+                    let mut bytes = vec![0; size];
+                    assert_eq!(l.fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr(), size), OK);
+                    l.fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, null_mut())
+                },
+                "is NULL",
+            ),
+            (
+                "GetStatus value",
+                |l, c| l.fmi2GetStatus(c, 0, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetRealStatus value",
+                |l, c| l.fmi2GetRealStatus(c, 2, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetIntegerStatus value",
+                |l, c| l.fmi2GetIntegerStatus(c, 0, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetBooleanStatus value",
+                |l, c| l.fmi2GetBooleanStatus(c, 3, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetStringStatus value",
+                |l, c| l.fmi2GetStringStatus(c, 1, null_mut()),
+                "is NULL",
+            ),
+            (
+                "GetDirectionalDerivative vUnknown_ref",
+                |l, c| l.fmi2GetDirectionalDerivative(c, null(), 1, &0, 1, &1.0, &mut 0.0),
+                "not supported",
+            ),
+            (
+                "GetDirectionalDerivative vKnown_ref",
+                |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, null(), 1, &1.0, &mut 0.0),
+                "not supported",
+            ),
+            (
+                "GetDirectionalDerivative dvKnown",
+                |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, &0, 1, null(), &mut 0.0),
+                "not supported",
+            ),
+            (
+                "GetDirectionalDerivative dvUnknown",
+                |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, &0, 1, &1.0, null_mut()),
+                "not supported",
+            ),
+            (
+                "SetRealInputDerivatives vr",
+                |l, c| l.fmi2SetRealInputDerivatives(c, null(), 1, &1, &0.0),
+                "not supported",
+            ),
+            (
+                "SetRealInputDerivatives order",
+                |l, c| l.fmi2SetRealInputDerivatives(c, &10, 1, null(), &0.0),
+                "not supported",
+            ),
+            (
+                "SetRealInputDerivatives value",
+                |l, c| l.fmi2SetRealInputDerivatives(c, &10, 1, &1, null()),
+                "not supported",
+            ),
+            (
+                "GetRealOutputDerivatives vr",
+                |l, c| l.fmi2GetRealOutputDerivatives(c, null(), 1, &1, &mut 0.0),
+                "not supported",
+            ),
+            (
+                "GetRealOutputDerivatives order",
+                |l, c| l.fmi2GetRealOutputDerivatives(c, &20, 1, null(), &mut 0.0),
+                "not supported",
+            ),
+            (
+                "GetRealOutputDerivatives value",
+                |l, c| l.fmi2GetRealOutputDerivatives(c, &20, 1, &1, null_mut()),
+                "not supported",
+            ),
+            (
+                "NewDiscreteStates eventInfo",
+                |l, c| l.fmi2NewDiscreteStates(c, null_mut()),
+                "fmi2NewDiscreteStates",
+            ),
+            (
+                "CompletedIntegratorStep enterEventMode",
+                |l, c| l.fmi2CompletedIntegratorStep(c, 1, null_mut(), &mut 0),
+                "fmi2CompletedIntegratorStep",
+            ),
+            (
+                "CompletedIntegratorStep terminateSimulation",
+                |l, c| l.fmi2CompletedIntegratorStep(c, 1, &mut 0, null_mut()),
+                "fmi2CompletedIntegratorStep",
+            ),
+            (
+                "SetContinuousStates x",
+                |l, c| l.fmi2SetContinuousStates(c, null(), 4),
+                "fmi2SetContinuousStates",
+            ),
+            (
+                "GetDerivatives derivatives",
+                |l, c| l.fmi2GetDerivatives(c, null_mut(), 4),
+                "fmi2GetDerivatives",
+            ),
+            (
+                "GetEventIndicators eventIndicators",
+                |l, c| l.fmi2GetEventIndicators(c, null_mut(), 1),
+                "fmi2GetEventIndicators",
+            ),
+            (
+                "GetContinuousStates x",
+                |l, c| l.fmi2GetContinuousStates(c, null_mut(), 4),
+                "fmi2GetContinuousStates",
+            ),
+            (
+                "GetNominalsOfContinuousStates x_nominal",
+                |l, c| l.fmi2GetNominalsOfContinuousStates(c, null_mut(), 4),
+                "fmi2GetNominalsOfContinuousStates",
+            ),
         ]
     };
     let host = Host::new("fmu_plant");
@@ -1030,21 +1265,93 @@ fn null_everywhere_is_an_error_never_a_crash() {
     }
     // SAFETY: NULL is ignored by fmi2FreeInstance (§2.1.5).
     unsafe { host.lib.fmi2FreeInstance(null_mut()) };
-    for (what, call) in null_args {
+    for (what, call, reason) in null_args {
         let tag = format!("null-{what}");
         let (c, _) = enter(&host, &tag, St::StepComplete);
         assert_eq!(call(&host.lib, c), ERROR, "{what}");
         assert!(
-            logged(&tag).iter().any(|m| m.contains("is NULL")),
-            "{what}: {:?}",
+            logged(&tag).iter().any(|m| m.contains(reason)),
+            "{what}: {:?} should say {reason:?}",
             logged(&tag)
         );
         // SAFETY: live instance, freed once (with any FMU state it still holds).
         unsafe { host.lib.fmi2FreeInstance(c) };
     }
+    // fmi2FreeFMUstate with a NULL pointer, or a pointer to NULL: "If a null pointer is
+    // provided, the call is ignored" (§2.1.8). NULL arrays with n = 0 are fine.
+    let (c, _) = enter(&host, "null-FreeFMUstate", St::StepComplete);
+    // SAFETY: a live instance; the FMU must not dereference the NULL pointers.
+    unsafe {
+        assert_eq!(host.lib.fmi2FreeFMUstate(c, null_mut()), OK);
+        assert_eq!(host.lib.fmi2FreeFMUstate(c, &mut null_mut()), OK);
+        assert_eq!(host.lib.fmi2SetReal(c, null(), 0, null()), OK);
+        assert_eq!(host.lib.fmi2GetReal(c, null(), 0, null_mut()), OK);
+        host.lib.fmi2FreeInstance(c);
+    }
+    // fmi2Instantiate: a NULL instance name, GUID, callbacks or logger gives NULL; a
+    // NULL resource location is accepted (the FMUs have no resources).
+    let guid = host.guid.clone();
+    let callbacks = &*host.callbacks as *const _ as *const binding::fmi2CallbackFunctions;
+    let no_logger = fmi::fmi2::CallbackFunctions {
+        logger: None,
+        ..fmi::fmi2::CallbackFunctions::default()
+    };
+    let no_logger = &no_logger as *const _ as *const binding::fmi2CallbackFunctions;
+    let instantiate = |name: *const i8, guid: *const i8, resources: *const i8, functions| {
+        // SAFETY: every pointer is NULL or valid for the call.
+        unsafe {
+            host.lib.fmi2Instantiate(
+                name,
+                binding::fmi2Type_fmi2CoSimulation,
+                guid,
+                resources,
+                functions,
+                0,
+                0,
+            )
+        }
+    };
+    let name = c"null-instantiate".as_ptr();
+    for (what, c) in [
+        (
+            "instanceName",
+            instantiate(null(), guid.as_ptr(), c"".as_ptr(), callbacks),
+        ),
+        (
+            "fmuGUID",
+            instantiate(name, null(), c"".as_ptr(), callbacks),
+        ),
+        (
+            "functions",
+            instantiate(name, guid.as_ptr(), c"".as_ptr(), null()),
+        ),
+        (
+            "functions->logger",
+            instantiate(name, guid.as_ptr(), c"".as_ptr(), no_logger),
+        ),
+    ] {
+        assert!(c.is_null(), "fmi2Instantiate with a NULL {what}");
+    }
+    let c = instantiate(name, guid.as_ptr(), null(), callbacks);
+    assert!(
+        !c.is_null(),
+        "fmi2Instantiate with a NULL fmuResourceLocation"
+    );
+    // SAFETY: a live instance, freed once.
+    unsafe { host.lib.fmi2FreeInstance(c) };
+    // fmi2Instantiate's pointer arguments: instanceName, fmuGUID, functions (and its
+    // logger, a field), fmuResourceLocation.
+    let pointers = null_args.len() + 1 + 4;
     println!(
-        "null: {} functions refuse a NULL component, {} NULL pointer arguments refused",
+        "null: {} functions refuse a NULL component; all {pointers} pointer arguments of \
+         the FMI 2.0 functions NULL: {} refused with fmi2Error, fmi2FreeFMUstate's ignored, \
+         fmi2Instantiate's give NULL (also with a NULL logger) but for the resource \
+         location, which may be NULL",
         on_null.len() + 1,
         null_args.len()
+    );
+    assert_eq!(
+        pointers, 53,
+        "every pointer argument of every FMI 2.0 function"
     );
 }

@@ -1,71 +1,59 @@
 //! The packaged FMUs, loaded with the `fmi` importer, reproduce the crane core's
-//! reference runner sample by sample (SPEC §5: same code, same coupling).
+//! reference runner bit for bit (SPEC §5: same code, same coupling): all 16 case ×
+//! law runs, 20 s each, under both couplings, every sample of every signal the master
+//! records (the plant's `x, v, theta, omega, F_applied` at `t_0 … t_N`, the controller's
+//! `F` at `t_0 … t_{N−1}`) equal with `==`.
 
-use crane::paper::{self, Case, H, Method};
+use crane::paper::{Case, H, Method, STEPS};
 use crane::runner::Coupling;
-use crane_fmu_tests::closed_loop;
+use crane_fmu_tests::{Fmus, closed_loop_with};
 
-/// Largest difference between the FMU loop and the core runner over `steps` steps.
-fn max_difference(case: Case, method: Method, coupling: Coupling, steps: usize) -> f64 {
-    let fmu = closed_loop(case, method, coupling, H, steps).unwrap();
+/// The first sample where the FMU loop and the core runner differ, if any.
+fn first_difference(fmus: &Fmus, case: Case, method: Method, coupling: Coupling) -> Option<String> {
+    let fmu = closed_loop_with(fmus, case, method, coupling, H, STEPS).unwrap();
     let mut plant = crane::plant::Plant::new(case.plant()).unwrap();
     let mut controller = method.controller();
-    let core = crane::runner::run(&mut plant, &mut controller, coupling, H, steps).unwrap();
-    let end = &core.plant[steps];
-    let end_diff = fmu
-        .end
-        .iter()
-        .zip([
-            end.state.x,
-            end.state.v,
-            end.state.theta,
-            end.state.omega,
-            end.f_applied,
-        ])
-        .fold(0.0_f64, |d, (a, b)| d.max((a - b).abs()));
-    fmu.samples
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let y = &core.plant[k];
-            let expected = [
-                y.state.x,
-                y.state.v,
-                y.state.theta,
-                y.state.omega,
-                y.f_applied,
-            ];
-            let plant_diff = s
-                .plant
-                .iter()
-                .zip(expected)
-                .fold(0.0_f64, |d, (a, b)| d.max((a - b).abs()));
-            plant_diff.max((s.force - core.control[k].force).abs())
-        })
-        .fold(end_diff, f64::max)
+    let core = crane::runner::run(&mut plant, &mut controller, coupling, H, STEPS).unwrap();
+    assert_eq!(fmu.samples.len(), STEPS);
+    let plant_at = |k: usize| {
+        let y = &core.plant[k];
+        [
+            y.state.x,
+            y.state.v,
+            y.state.theta,
+            y.state.omega,
+            y.f_applied,
+        ]
+    };
+    for (k, s) in fmu.samples.iter().enumerate() {
+        if s.plant != plant_at(k) || s.force != core.control[k].force || s.t != core.t[k] {
+            return Some(format!(
+                "t_{k}: FMUs {:?} F = {}, core {:?} F = {}",
+                s.plant,
+                s.force,
+                plant_at(k),
+                core.control[k].force
+            ));
+        }
+    }
+    (fmu.end != plant_at(STEPS))
+        .then(|| format!("t_N: FMUs {:?}, core {:?}", fmu.end, plant_at(STEPS)))
 }
 
 #[test]
-fn fmu_closed_loops_equal_the_core_runner() {
-    for case in [Case::Nominal, Case::LightShort, Case::HeavyLong] {
-        for coupling in Coupling::ALL {
-            let d = max_difference(case, Method::ProposedReproduced, coupling, paper::STEPS);
-            println!(
-                "{} {}: max |FMU - core| = {d:e}",
-                case.name(),
-                coupling.name()
-            );
-            assert!(d <= 1e-12, "{} {}: {d:e}", case.name(), coupling.name());
+fn every_case_and_law_through_the_fmus_equals_the_core_runner_bit_for_bit() {
+    let fmus = Fmus::import();
+    let mut runs = 0;
+    for case in Case::ALL {
+        for method in Method::ALL {
+            for coupling in Coupling::ALL {
+                if let Some(d) = first_difference(&fmus, case, method, coupling) {
+                    panic!("{} {} {}: {d}", case.name(), method.name(), coupling.name());
+                }
+                runs += 1;
+            }
         }
     }
-}
-
-#[test]
-fn every_law_through_the_fmus_equals_the_core_runner() {
-    for method in Method::ALL {
-        for coupling in Coupling::ALL {
-            let d = max_difference(Case::Disturbed, method, coupling, 3000);
-            assert!(d <= 1e-12, "{} {}: {d:e}", method.name(), coupling.name());
-        }
-    }
+    println!("importer: {runs} runs of {STEPS} steps equal the core runner bit for bit");
+    assert_eq!(runs, 32);
 }

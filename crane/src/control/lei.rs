@@ -180,3 +180,99 @@ impl Persist for Lei {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Values worked out by hand from the module's equations with the paper's gains
+    //! (`k1 = 1.35, k2 = 1.3, k_p = 1.4, k_d = 2.65, α1 = 1, α2 = 3.2, P_d = 3`,
+    //! nominal model `M = 24, m = 8, L = 1.2, g = 9.8`), never by calling the law's own
+    //! arithmetic: a first sample at A (θ = 0), a second 0.1 s later at B (θ = π/6).
+    use super::*;
+
+    /// `x = 1, ẋ = 0.5, θ = 0, θ̇ = 0.2`.
+    const A: Measurement = Measurement {
+        x: 1.0,
+        v: 0.5,
+        theta: 0.0,
+        omega: 0.2,
+        f_applied: 0.0,
+    };
+    /// `x = 2.5, ẋ = −0.2, θ = π/6, θ̇ = −0.3`.
+    const B: Measurement = Measurement {
+        x: 2.5,
+        v: -0.2,
+        theta: std::f64::consts::FRAC_PI_6,
+        omega: -0.3,
+        f_applied: 0.0,
+    };
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    }
+
+    /// `(F, s)` of the two samples of `reading`: A at t = 0, B at t = 0.1 s.
+    fn run(reading: LeiReading) -> [(f64, f64); 2] {
+        let mut law = Lei::new(LeiParams {
+            reading,
+            ..LeiParams::PAPER
+        })
+        .unwrap();
+        let a = law.sample(0.0, &A).unwrap();
+        let b = law.sample(0.1, &B).unwrap();
+        assert_eq!((b.x_ref, b.e), (3.0, -0.5));
+        [(a.force, a.s), (b.force, b.s)]
+    }
+
+    /// `F = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²) − k1 |s|^½ sgn(s) − k2 ∫ sgn(s)`
+    /// with `u = −(P + D)`, at A (`∫ = 0`) and at B (`∫ = 0.1 (sgn s_A + sgn s_B) / 2`).
+    fn by_hand(p_a: f64, d_a: f64, s_a: f64, p_b: f64, d_b: f64, s_b: f64) -> [(f64, f64); 2] {
+        let c = 3f64.sqrt() / 2.0;
+        let f_a = 24.0 * -(p_a + d_a) - 1.35 * s_a.abs().sqrt() * s_a.signum();
+        let integral = 0.1 * (s_a.signum() + s_b.signum()) / 2.0;
+        let f_b = 26.0 * -(p_b + d_b)
+            - 39.2 * c
+            - 0.432
+            - 1.35 * s_b.abs().sqrt() * s_b.signum()
+            - 1.3 * integral;
+        [(f_a, s_a), (f_b, s_b)]
+    }
+
+    #[test]
+    fn reading_g_gives_the_hand_worked_force() {
+        let c = 3f64.sqrt() / 2.0;
+        // A: swing 0, swing rate α2 L θ̇ = 0.768; P = 1.4 (−2) = −2.8, D = 1.325 − 0.768.
+        // B: swing 1.92, swing rate −1.152 c; P = −0.7 − 1.92, D = −0.53 + 1.152 c.
+        let (p_a, d_a) = (-2.8, 1.325 - 0.768);
+        let (p_b, d_b) = (-0.7 - 1.92, -0.53 + 1.152 * c);
+        let expected = by_hand(
+            p_a,
+            d_a,
+            p_a / 1.4 + d_a / 2.65,
+            p_b,
+            d_b,
+            p_b / 1.4 + d_b / 2.65,
+        );
+        for (got, want) in run(LeiReading::GainsOnCart).into_iter().zip(expected) {
+            assert!(
+                close(got.0, want.0) && close(got.1, want.1),
+                "{got:?}, by hand {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn reading_r_gives_the_hand_worked_force() {
+        let c = 3f64.sqrt() / 2.0;
+        // A: P = 1.4 (−2 − 0) = −2.8, D = 2.65 (0.5 − 0.768); B: P = 1.4 (−0.5 − 1.92),
+        // D = 2.65 (−0.2 + 1.152 c); s = P + D.
+        let (p_a, d_a) = (-2.8, 2.65 * (0.5 - 0.768));
+        let (p_b, d_b) = (1.4 * (-0.5 - 1.92), 2.65 * (-0.2 + 1.152 * c));
+        let expected = by_hand(p_a, d_a, p_a + d_a, p_b, d_b, p_b + d_b);
+        for (got, want) in run(LeiReading::GainsOnChi).into_iter().zip(expected) {
+            assert!(
+                close(got.0, want.0) && close(got.1, want.1),
+                "{got:?}, by hand {want:?}"
+            );
+        }
+    }
+}

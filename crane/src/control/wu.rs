@@ -165,3 +165,87 @@ impl Persist for Wu {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Values worked out by hand from the module's equations with the paper's gains
+    //! (`k_d = 3.2, k_E = 1.4, k_p = 0.3, λ = 1.8, P_d = 3`, nominal model `M = 24,
+    //! m = 8, L = 1.2, g = 9.8`), at a state with θ = 0 and one with θ = π/6
+    //! (`sin = 1/2`, `cos = √3/2`), never by calling the law's own arithmetic.
+    use super::*;
+
+    /// `x = 1, ẋ = 0.5, θ = 0, θ̇ = 0.2`.
+    const A: Measurement = Measurement {
+        x: 1.0,
+        v: 0.5,
+        theta: 0.0,
+        omega: 0.2,
+        f_applied: 0.0,
+    };
+    /// `x = 2.5, ẋ = −0.2, θ = π/6, θ̇ = −0.3`.
+    const B: Measurement = Measurement {
+        x: 2.5,
+        v: -0.2,
+        theta: std::f64::consts::FRAC_PI_6,
+        omega: -0.3,
+        f_applied: 0.0,
+    };
+
+    fn wu(reading: WuReading) -> Wu {
+        Wu::new(WuParams {
+            reading,
+            ..WuParams::PAPER
+        })
+        .unwrap()
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn every_reading_gives_the_hand_worked_force() {
+        let c = 3f64.sqrt() / 2.0;
+        // At A with ∫ sinθ = 0.1 (θ = 0: F = M u):
+        //   L: u = λθ̇ − k_d(k_p ẋ − k_E θ̇) − k_p(x − P_d − λ∫) = 0.36 + 0.416 + 0.654 = 1.43
+        //   R: ξ = −2.18, ξ̇ = 0.22, u = −0.96·0.22 + 0.654 + 0.36 = 0.8028
+        //   B: as L at θ = 0.
+        // At B with ∫ sinθ = −0.05 (F = 26 u − 39.2 cosθ − 0.432):
+        //   L: u = 1.056 − 1.344 c + 0.823 − 0.54 c = 1.879 − 1.884 c
+        //   R: ξ = −1.11, ξ̇ = −1.1 + 0.42 c, u = 1.389 − 0.9432 c
+        //   B: u = 1.056 − 1.344 c + 0.333 − 0.54 c = 1.389 − 1.884 c
+        let at_b = |u: f64| 26.0 * u - 39.2 * c - 0.432;
+        let cases = [
+            (WuReading::Literal, 24.0 * 1.43, at_b(1.879 - 1.884 * c)),
+            (WuReading::Product, 24.0 * 0.8028, at_b(1.389 - 0.9432 * c)),
+            (WuReading::Split, 24.0 * 1.43, at_b(1.389 - 1.884 * c)),
+        ];
+        for (reading, f_a, f_b) in cases {
+            let law = wu(reading);
+            let (fa, xi_a) = law.law(&A, 0.1);
+            let (fb, xi_b) = law.law(&B, -0.05);
+            assert!(close(fa, f_a), "{reading:?} at A: {fa}, by hand {f_a}");
+            assert!(close(fb, f_b), "{reading:?} at B: {fb}, by hand {f_b}");
+            assert!(close(xi_a, -2.18) && close(xi_b, -1.11), "ξ {xi_a} {xi_b}");
+        }
+    }
+
+    #[test]
+    fn samples_integrate_sin_theta_by_the_trapezoid() {
+        // First sample at A (t = 0): ∫ = 0, u = 0.36 + 0.416 + 0.6 = 1.376, F = 33.024.
+        // Second at B, 0.1 s later: ∫ = 0.1 (0 + 1/2) / 2 = 0.025,
+        // u = 1.056 − 1.344 c + (0.1635 + 0.7) − 0.54 c = 1.9195 − 1.884 c.
+        let c = 3f64.sqrt() / 2.0;
+        let mut law = wu(WuReading::Literal);
+        let first = law.sample(0.0, &A).unwrap();
+        assert!(close(first.force, 33.024), "{first:?}");
+        assert_eq!((first.x_ref, first.e, first.n_hat), (3.0, -2.0, 0.0));
+        let second = law.sample(0.1, &B).unwrap();
+        let by_hand = 26.0 * (1.9195 - 1.884 * c) - 39.2 * c - 0.432;
+        assert!(
+            close(second.force, by_hand),
+            "{second:?}, by hand {by_hand}"
+        );
+        assert!(close(second.s, 2.5 - 3.0 - 1.8 * 0.025 - 0.7), "{second:?}");
+    }
+}

@@ -1,0 +1,44 @@
+//! FMU states mean what they say for every law and its memory (the TDE's previous
+//! sample with both force sources, the trajectory's anti-sway integral, Wu's ∫ sinθ,
+//! Lei's ∫ sgn s, the force limit): get/set and serialize/deserialize continue exactly
+//! as the uninterrupted instance, up to and past the stop time
+//! (`fmi2-export/tests/support/fmu_state.rs`).
+
+#[path = "../../fmi2-export/tests/support/fmu_state.rs"]
+mod fmu_state;
+
+use fmu_controller::ControllerFmu;
+use fmu_state::{Setting, continues_exactly};
+
+/// Plant outputs of a moving, swinging crane at step `k` (1 ms).
+fn moving(k: usize) -> Vec<(&'static str, f64)> {
+    let t = k as f64 * 1e-3;
+    vec![
+        ("x", 1.5 * (1.0 - (0.8 * t).cos())),
+        ("v", 1.2 * (0.8 * t).sin()),
+        ("theta", 0.05 * (2.5 * t).sin()),
+        ("omega", 0.125 * (2.5 * t).cos()),
+        ("F_applied", 30.0 * (1.3 * t).sin() + 5.0),
+    ]
+}
+
+#[test]
+fn every_law_continues_exactly_after_get_set_and_serialize() {
+    use Setting::{Boolean, Integer, Real};
+    let cases: [&[Setting]; 7] = [
+        &[Integer("law", 1), Real("epsilon", 4.0)],
+        &[Integer("law", 1), Integer("force_source", 2)],
+        &[
+            Integer("law", 1),
+            Boolean("limit_force", true),
+            Real("F_max", 40.0),
+        ],
+        &[Integer("law", 2)],
+        &[Integer("law", 2), Integer("wu_reading", 2)],
+        &[Integer("law", 3)],
+        &[Integer("law", 3), Integer("lei_reading", 2)],
+    ];
+    for settings in cases {
+        continues_exactly::<ControllerFmu>(settings, 300, moving);
+    }
+}

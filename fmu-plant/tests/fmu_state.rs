@@ -1,0 +1,33 @@
+//! FMU states mean what they say for the plant: its state, `F_applied`, the external
+//! disturbances and the paper's friction and drag continue exactly as the uninterrupted
+//! instance after get/set and serialize/deserialize, up to and past the stop time
+//! (`fmi2-export/tests/support/fmu_state.rs`).
+
+#[path = "../../fmi2-export/tests/support/fmu_state.rs"]
+mod fmu_state;
+
+use fmu_plant::PlantFmu;
+use fmu_state::{Setting, continues_exactly};
+
+#[test]
+fn the_plant_continues_exactly_after_get_set_and_serialize() {
+    use Setting::{Integer, Real};
+    let drive = |k: usize| {
+        let t = k as f64 * 1e-3;
+        vec![
+            ("F", 40.0 * (3.0 * t).sin() + 10.0),
+            ("d1_ext", 2.0 * t.cos()),
+            ("d2_ext", 0.3 * (2.0 * t).sin()),
+        ]
+    };
+    for settings in [
+        &[
+            Integer("disturbance", 2),
+            Real("theta0", 0.1),
+            Real("v0", -0.2),
+        ][..],
+        &[Real("m", 2.0), Real("L", 0.8), Real("h_max", 3e-4)][..],
+    ] {
+        continues_exactly::<PlantFmu>(settings, 300, drive);
+    }
+}

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Mutation testing with cargo-mutants (pinned below; installed from the crate registry
+# if missing): every mutant cargo-mutants makes in crane/, fmi2-export/, fmu-plant/ and
+# fmu-controller/ (.cargo/mutants.toml says which files), each judged by the tests that
+# run in-process on the mutated code:
+#   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs),
+#                  without the snapshot of docs/reproduction.md, which only says that
+#                  something changed;
+#   fmi2-export    fmi2-export's tests and the model crates' (FMU states through the C
+#                  entry points in-process, golden XML, allocations);
+#   fmu-plant,     their own tests and fmi2-export's.
+#   fmu-controller
+# The black-box suites of tests/ load target/fmu/*.fmu, which a mutant never reaches
+# (they refuse stale FMUs), so they are not the judge here. Writes
+# target/mutants/<crate>/mutants.out and prints the score per crate; docs/testing.md
+# records a run and argues every missed mutant. Takes about an hour on 2 cores.
+# Usage: scripts/mutants.sh [--list] [crate ...]   (default: all four)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+version=27.1.0
+if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
+  cargo install --locked cargo-mutants --version "$version"
+fi
+list=()
+if [ "${1:-}" = --list ]; then list=(--list); shift; fi
+crates=("$@")
+[ ${#crates[@]} -gt 0 ] || crates=(crane fmi2-export fmu-plant fmu-controller)
+
+# Compares the shipped target/fmu with a fresh packing: a mutant's scratch tree has no build.
+shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
+for crate in "${crates[@]}"; do
+  case "$crate" in
+    crane) tests=crane skip=(-- -- --skip committed_reproduction_is_current) ;;
+    fmi2-export) tests=fmi2-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
+    fmu-plant|fmu-controller) tests=$crate,fmi2-export skip=("${shipped[@]}") ;;
+    *) echo "unknown crate $crate: crane, fmi2-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
+  esac
+  if [ ${#list[@]} -gt 0 ]; then
+    echo "$crate: $(cargo mutants --list -p "$crate" | wc -l) mutants"
+    continue
+  fi
+  out=target/mutants/$crate
+  mkdir -p "$out"
+  status=0
+  cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" "${skip[@]}" || status=$?
+  # Exit 2: some mutants were missed (listed in missed.txt); anything else but 0 is a failure.
+  if [ "$status" -ne 0 ] && [ "$status" -ne 2 ]; then
+    echo "cargo mutants failed on $crate (exit $status)" >&2
+    exit "$status"
+  fi
+  m=$out/mutants.out
+  caught=$(wc -l < "$m/caught.txt"); missed=$(wc -l < "$m/missed.txt")
+  timeout=$(wc -l < "$m/timeout.txt"); unviable=$(wc -l < "$m/unviable.txt")
+  echo "$crate: $caught caught, $missed missed, $timeout timeouts, $unviable unviable"
+done
