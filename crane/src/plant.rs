@@ -522,11 +522,12 @@ mod tests {
         assert!(out.d1 != 0.0 && out.d2 != 0.0);
     }
 
-    /// The power balance `dE/dt = (F + d1) ẋ + d2 θ̇` along a driven, disturbed run, with
-    /// `E` and `d1, d2` written out here from the module's equations, not taken from the
-    /// code under test: the work of the force and the disturbances over each step
-    /// (Simpson's rule over the step's two halves) equals the change of energy. A sign
-    /// or a coefficient wrong in any term of `d1` or `d2` breaks it.
+    /// The power balance `dE/dt = (F + d1 + d1_ext) ẋ + (d2 + d2_ext) θ̇` along a driven,
+    /// disturbed run, with `E` and `d1, d2` written out here from the module's equations,
+    /// not taken from the code under test: the work of the force and the disturbances
+    /// over each step (Simpson's rule over the step's two halves) equals the change of
+    /// energy. A sign or a coefficient wrong in any term of `d1` or `d2`, or in how the
+    /// external disturbances enter, breaks it.
     #[test]
     fn the_power_balance_holds_with_the_documented_disturbance() {
         let p = CraneParams::NOMINAL;
@@ -539,11 +540,12 @@ mod tests {
                 + m * g * l * (1.0 - c)
         };
         // d1 = −(5.5 ẋ + 5 tanh(50 ẋ) + 2 ẋ|ẋ| + 0.5 L θ̇ cosθ), d2 = −0.5 L (ẋ cosθ + L θ̇).
+        let (d1_ext, d2_ext) = (3.0, -0.7);
         let power = |s: &State, force: f64| {
             let (v, w, c) = (s.v, s.omega, libm::cos(s.theta));
             let d1 = -(5.5 * v + 5.0 * libm::tanh(50.0 * v) + 2.0 * v * v.abs() + 0.5 * l * w * c);
             let d2 = -0.5 * l * (v * c + l * w);
-            (force + d1) * v + d2 * w
+            (force + d1 + d1_ext) * v + (d2 + d2_ext) * w
         };
         let mut plant = Plant::new(PlantConfig {
             disturbance: DisturbanceModel::Paper,
@@ -557,6 +559,7 @@ mod tests {
             ..PlantConfig::default()
         })
         .unwrap();
+        plant.set_external_disturbance(d1_ext, d2_ext).unwrap();
         let h = 2e-4;
         let (mut energy_change, mut work, mut worst) = (0.0, 0.0, 0.0_f64);
         for k in 0..10_000 {

@@ -353,4 +353,185 @@ mod tests {
             }
         }
     }
+
+    use crate::test_model::{Mode, TestModel};
+
+    fn vr(name: &str) -> u32 {
+        TestModel::variables()
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .vr
+    }
+
+    /// Whether `value` may be set to `name` in `state` (nothing else changed).
+    fn settable(state: State, name: &str, value: Value) -> bool {
+        let mut i = Instance::<TestModel>::new();
+        i.sim.state = state;
+        let before = i.sim.clone();
+        let ok = i.set(&[vr(name)], |_| value).is_ok();
+        if !ok {
+            assert_eq!(i.sim, before, "a refused set of {name} changed nothing");
+        }
+        ok
+    }
+
+    #[test]
+    fn which_variable_may_be_set_in_which_state() {
+        use State::*;
+        // (variable, value, instantiated, initialisation, step complete, terminated, error)
+        let rows: [(&str, Value, [bool; 5]); 7] = [
+            ("p", Value::Real(2.0), [true, true, false, false, false]),
+            ("q", Value::Real(0.1), [true, true, true, false, false]),
+            ("u", Value::Real(3.0), [false, true, true, false, false]),
+            ("mode", Value::Integer(2), [true, true, false, false, false]),
+            (
+                "flag",
+                Value::Boolean(true),
+                [true, true, false, false, false],
+            ),
+            ("y", Value::Real(1.0), [false; 5]),
+            ("twice_p", Value::Real(1.0), [false; 5]),
+        ];
+        for (name, value, allowed) in rows {
+            for (state, want) in [
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                Terminated,
+                Error,
+            ]
+            .into_iter()
+            .zip(allowed)
+            {
+                assert_eq!(settable(state, name, value), want, "{name} in {state:?}");
+            }
+        }
+        // The constant `k` has no setter; its value reference refuses a Real.
+        assert!(!settable(Instantiated, "k", Value::Real(1.0)));
+    }
+
+    #[test]
+    fn a_set_checks_every_value_before_it_writes_any() {
+        let mut i = Instance::<TestModel>::new();
+        let e = i
+            .set(&[vr("p"), vr("q")], |k| Value::Real([5.0, 7.0][k]))
+            .unwrap_err();
+        assert_eq!(e, "q = 7 is out of range: allowed [-1, 1]");
+        assert_eq!(i.sim.model, TestModel::default());
+        i.set(&[vr("p"), vr("q"), vr("mode")], |k| {
+            [Value::Real(5.0), Value::Real(-1.0), Value::Integer(3)][k]
+        })
+        .unwrap();
+        assert_eq!(
+            (i.sim.model.p, i.sim.model.q, i.sim.model.mode),
+            (5.0, -1.0, Mode::C)
+        );
+        let e = i.set(&[vr("mode")], |_| Value::Integer(4)).unwrap_err();
+        assert_eq!(
+            e,
+            "mode = 4 is out of range: allowed 1 = a: first; 2 = b: second; 3 = c: third"
+        );
+        // A value of the wrong type for the reference, and an unknown reference.
+        assert!(i.set(&[vr("mode")], |_| Value::Real(1.0)).is_err());
+        assert_eq!(
+            i.get(999, Value::Real(0.0)).unwrap_err(),
+            "unknown value reference 999 for this type"
+        );
+        assert!(i.get(vr("p"), Value::Integer(0)).is_err());
+        assert!(i.get(vr("flag"), Value::Real(0.0)).is_err());
+        assert_eq!(
+            i.get(vr("flag"), Value::Boolean(true)).unwrap(),
+            Value::Boolean(false)
+        );
+        assert_eq!(
+            i.get(vr("twice_p"), Value::Real(0.0)).unwrap(),
+            Value::Real(10.0)
+        );
+    }
+
+    fn stepping(stop: Option<f64>) -> Instance<TestModel> {
+        let mut i = Instance::<TestModel>::new();
+        i.setup_experiment(0.0, stop).unwrap();
+        i.enter_initialization_mode();
+        assert_eq!(i.sim.state, State::InitializationMode);
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.sim.state, State::StepComplete);
+        i.set(&[vr("u")], |_| Value::Real(2.0)).unwrap();
+        i
+    }
+
+    #[test]
+    fn steps_follow_each_other_and_stop_at_the_stop_time() {
+        let mut i = stepping(Some(0.3));
+        i.do_step(0.0, 0.1).unwrap();
+        assert_eq!(i.sim.time, 0.1);
+        // Within the relative tolerance 1e-9 of the expected point, not beyond it.
+        i.do_step(0.1 + 5e-10, 0.1).unwrap();
+        assert_eq!(i.sim.time, 0.1 + 5e-10 + 0.1);
+        let t = i.sim.time;
+        assert!(i.do_step(t + 2e-9, 0.1).unwrap_err().contains("expected"));
+        assert!(i.do_step(t - 2e-9, 0.1).is_err());
+        assert!(i.do_step(f64::NAN, 0.1).is_err());
+        for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+            assert!(
+                i.do_step(t, h)
+                    .unwrap_err()
+                    .contains("communicationStepSize"),
+                "{h}"
+            );
+        }
+        // Up to the stop time (within its tolerance), and no further.
+        let to_stop = 0.3 - t;
+        let e = i.do_step(t, to_stop + 1e-6).unwrap_err();
+        assert!(e.contains("passes the stop time 0.3"), "{e}");
+        assert_eq!(i.sim.time, t, "a refused step leaves the time");
+        i.do_step(t, to_stop + 1e-10).unwrap();
+        assert_eq!(i.sim.model.steps, 3.0);
+        assert!(i.do_step(i.sim.time, 1e-3).is_err());
+        // A model's own refusal leaves the time too.
+        let mut j = stepping(None);
+        j.set(&[vr("u")], |_| Value::Real(f64::NAN)).unwrap();
+        assert!(j.do_step(0.0, 0.1).is_err());
+        assert_eq!(j.sim.time, 0.0);
+        // Without a stop time any length goes.
+        let mut k = stepping(None);
+        k.do_step(0.0, 1e6).unwrap();
+        assert_eq!(k.sim.time, 1e6);
+        assert!((k.sim.model.y - 2.0 * 0.5 * 1.0 * 1e6).abs() < 1e-6);
+    }
+
+    #[test]
+    fn experiments_initialise_terminate_and_reset_as_the_standard_says() {
+        let mut i = Instance::<TestModel>::new();
+        assert!(i.setup_experiment(f64::NAN, None).is_err());
+        assert!(i.setup_experiment(f64::INFINITY, None).is_err());
+        assert!(
+            i.setup_experiment(1.0, Some(0.5))
+                .unwrap_err()
+                .contains("stopTime")
+        );
+        assert!(i.setup_experiment(1.0, Some(f64::NAN)).is_err());
+        i.setup_experiment(1.0, Some(1.0)).unwrap();
+        assert_eq!((i.sim.time, i.sim.stop_time), (1.0, Some(1.0)));
+        i.setup_experiment(2.0, None).unwrap();
+        assert_eq!((i.sim.time, i.sim.stop_time), (2.0, None));
+        // The model refuses to initialise: the instance stays in initialisation mode.
+        i.set(&[vr("p")], |_| Value::Real(9.5)).unwrap();
+        i.enter_initialization_mode();
+        assert!(
+            i.exit_initialization_mode()
+                .unwrap_err()
+                .contains("too large")
+        );
+        assert_eq!(i.sim.state, State::InitializationMode);
+        i.set(&[vr("p")], |_| Value::Real(3.0)).unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert!(i.sim.model.initialised);
+        i.do_step(2.0, 0.5).unwrap();
+        i.terminate();
+        assert_eq!(i.sim.state, State::Terminated);
+        i.reset();
+        assert_eq!(i.sim, Instance::<TestModel>::new().sim);
+    }
 }

@@ -17,6 +17,8 @@ pub mod ffi;
 pub mod instance;
 pub mod state;
 pub mod table;
+#[cfg(test)]
+mod test_model;
 
 use table::{ModelInfo, Variable};
 

@@ -176,3 +176,135 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         stop_time: (stop_defined == 1.0).then_some(stop),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::instance::Instance;
+    use crate::test_model::{Mode, TestModel};
+
+    /// An instance in step complete after two steps, with every kind of value set.
+    fn stepped(stop: Option<f64>) -> Snapshot<TestModel> {
+        let mut i = Instance::<TestModel>::new();
+        i.set(&[0, 1, 4, 5], |k| {
+            [
+                Value::Real(3.0),
+                Value::Real(-0.25),
+                Value::Integer(2),
+                Value::Boolean(true),
+            ][k]
+        })
+        .unwrap();
+        i.setup_experiment(0.5, stop).unwrap();
+        i.enter_initialization_mode();
+        i.exit_initialization_mode().unwrap();
+        i.set(&[2], |_| Value::Real(1.5)).unwrap();
+        i.do_step(0.5, 0.25).unwrap();
+        i.do_step(0.75, 0.25).unwrap();
+        i.sim
+    }
+
+    #[test]
+    fn a_serialized_state_restores_every_part_of_it() {
+        for stop in [None, Some(2.0)] {
+            let snapshot = stepped(stop);
+            let restored = deserialize::<TestModel>(&serialize(&snapshot)).unwrap();
+            assert_eq!(restored, snapshot);
+            assert_eq!(restored.time, 1.0);
+            assert_eq!(restored.stop_time, stop);
+            assert_eq!(restored.state, State::StepComplete);
+            let m = &restored.model;
+            assert_eq!(
+                (m.p, m.q, m.u, m.mode, m.flag),
+                (3.0, -0.25, 1.5, Mode::B, true)
+            );
+            assert_eq!(
+                (m.y, m.steps, m.initialised),
+                (2.0 * 1.5 * -0.25 * 3.0 * 0.25, 2.0, true)
+            );
+        }
+        for state in STATES {
+            let snapshot = Snapshot {
+                state,
+                ..stepped(None)
+            };
+            assert_eq!(
+                deserialize::<TestModel>(&serialize(&snapshot))
+                    .unwrap()
+                    .state,
+                state
+            );
+        }
+    }
+
+    /// The words of a serialized state (after the header), and the header's length.
+    fn words(bytes: &[u8]) -> (Vec<f64>, usize) {
+        let header = 16 + 4 + 4 + crate::guid::<TestModel>().len() + 4;
+        let words = bytes[header..]
+            .chunks_exact(8)
+            .map(|w| f64::from_le_bytes(w.try_into().unwrap()))
+            .collect();
+        (words, header)
+    }
+
+    fn with_words(bytes: &[u8], edit: impl FnOnce(&mut Vec<f64>)) -> Vec<u8> {
+        let (mut w, header) = words(bytes);
+        edit(&mut w);
+        let mut out = bytes[..header - 4].to_vec();
+        out.extend_from_slice(&(w.len() as u32).to_le_bytes());
+        for x in w {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        out
+    }
+
+    #[test]
+    fn a_corrupted_state_is_refused_with_its_reason() {
+        let good = serialize(&stepped(Some(2.0)));
+        let refused = |bytes: &[u8]| deserialize::<TestModel>(bytes).unwrap_err();
+        assert!(refused(&good[..10]).contains("truncated"));
+        assert!(refused(&good[..good.len() - 1]).contains("truncated"));
+        let mut extra = good.clone();
+        extra.push(0);
+        assert!(refused(&extra).contains("more than it describes"));
+        let mut magic = good.clone();
+        magic[0] ^= 1;
+        assert!(refused(&magic).contains("not a serialized state"));
+        let mut version = good.clone();
+        version[16] = 2;
+        assert!(refused(&version).contains("format version 2"));
+        let mut guid = good.clone();
+        guid[25] ^= 1;
+        assert!(refused(&guid).contains("another model"));
+        // Word 0 the state index, 1 the time, 2 and 3 the stop time, then the settable
+        // variables in table order (p, q, u, mode, flag), then y, steps, initialised.
+        type Edit = fn(&mut Vec<f64>);
+        let cases: [(Edit, &str); 12] = [
+            (|w| w[0] = 5.0, "invalid state index 5"),
+            (|w| w[0] = 1.5, "invalid state index 1.5"),
+            (|w| w[0] = -1.0, "invalid state index -1"),
+            (|w| w[1] = f64::NAN, "invalid time"),
+            (|w| w[2] = 0.5, "invalid time"),
+            (|w| w[3] = f64::INFINITY, "invalid time"),
+            (|w| w[4] = 11.0, "p = 11 is out of range"),
+            (|w| w[7] = 2.5, "invalid value 2.5 for mode"),
+            (|w| w[7] = 4.0, "mode = 4 is out of range"),
+            (|w| w[8] = 0.5, "invalid value 0.5 for flag"),
+            (|w| w.truncate(11), "missing dynamic words"),
+            (|w| w.push(0.0), "more words than this model reads"),
+        ];
+        for (edit, reason) in cases {
+            let e = refused(&with_words(&good, edit));
+            assert!(e.contains(reason), "{e:?} should say {reason:?}");
+        }
+        assert!(
+            refused(&with_words(&good, |w| w.truncate(3))).contains("ends before the stop time")
+        );
+        assert!(refused(&with_words(&good, |w| w.truncate(6))).contains("ends before u"));
+        // The unedited words read back: the helpers change only what they are told.
+        assert_eq!(
+            deserialize::<TestModel>(&with_words(&good, |_| {})).unwrap(),
+            stepped(Some(2.0))
+        );
+    }
+}
