@@ -11,6 +11,7 @@
 //! - [`metrics`]: `t_s`, `M_p`, `θ_max`, `E_ss`;
 //! - [`runner`]: Gauss–Seidel and Jacobi closed loops;
 //! - [`paper`]: load cases, methods and the published tables;
+//! - [`reproduction`]: the study that writes `docs/reproduction.md`;
 //! - [`persist`]: the dynamic state as numbers, for an FMU's serialized state.
 #![forbid(unsafe_code)]
 
@@ -20,6 +21,7 @@ pub mod metrics;
 pub mod paper;
 pub mod persist;
 pub mod plant;
+pub mod reproduction;
 pub mod runner;
 pub mod trajectory;
 
