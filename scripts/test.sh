@@ -5,8 +5,10 @@
 # (cargo test, including the black-box tests that load the .fmu files through the fmi
 # importer: conformance suite, fuzzer, panic safety, concurrency, the glibc floor),
 # valgrind memcheck over both FMUs (scripts/valgrind.sh), the FMUs in a Debian 11 userland
-# (scripts/check-old-glibc.sh), the FMI cross-check tree (scripts/cross-check.sh) and the
-# Python tests (pytest with fmpy, libcosim, Ecos and fmutool). Installs what a fresh
+# (scripts/check-old-glibc.sh), the FMI cross-check tree (scripts/cross-check.sh), the
+# mutation-testing setup (scripts/mutants.sh --list, which installs the pinned
+# cargo-mutants) and the Python tests (pytest with fmpy, libcosim, Ecos and fmutool).
+# Installs what a fresh
 # machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
 # crate), valgrind, debootstrap and a venv with the pinned requirements.
 # Ends with one line: "tests: N passed, M failed".
@@ -71,6 +73,9 @@ scripts/check-old-glibc.sh
 
 step "the FMI cross-check tree, validated"
 scripts/cross-check.sh
+
+step "mutation testing is set up (scripts/mutants.sh --list; the full run is its own script)"
+scripts/mutants.sh --list
 
 step "pytest"
 "$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"

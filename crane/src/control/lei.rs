@@ -188,27 +188,7 @@ mod tests {
     //! nominal model `M = 24, m = 8, L = 1.2, g = 9.8`), never by calling the law's own
     //! arithmetic: a first sample at A (θ = 0), a second 0.1 s later at B (θ = π/6).
     use super::*;
-
-    /// `x = 1, ẋ = 0.5, θ = 0, θ̇ = 0.2`.
-    const A: Measurement = Measurement {
-        x: 1.0,
-        v: 0.5,
-        theta: 0.0,
-        omega: 0.2,
-        f_applied: 0.0,
-    };
-    /// `x = 2.5, ẋ = −0.2, θ = π/6, θ̇ = −0.3`.
-    const B: Measurement = Measurement {
-        x: 2.5,
-        v: -0.2,
-        theta: std::f64::consts::FRAC_PI_6,
-        omega: -0.3,
-        f_applied: 0.0,
-    };
-
-    fn close(a: f64, b: f64) -> bool {
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
-    }
+    use crate::control::hand_worked::{A, B, close};
 
     /// `(F, s)` of the two samples of `reading`: A at t = 0, B at t = 0.1 s.
     fn run(reading: LeiReading) -> [(f64, f64); 2] {

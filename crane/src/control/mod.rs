@@ -270,6 +270,34 @@ pub(crate) fn finite_force(force: f64) -> Result<f64, Error> {
     }
 }
 
+/// The two states at which the baselines' tests work their laws out by hand.
+#[cfg(test)]
+pub(crate) mod hand_worked {
+    use super::Measurement;
+
+    /// `x = 1, ẋ = 0.5, θ = 0, θ̇ = 0.2`.
+    pub const A: Measurement = Measurement {
+        x: 1.0,
+        v: 0.5,
+        theta: 0.0,
+        omega: 0.2,
+        f_applied: 0.0,
+    };
+    /// `x = 2.5, ẋ = −0.2, θ = π/6 (sin = 1/2, cos = √3/2), θ̇ = −0.3`.
+    pub const B: Measurement = Measurement {
+        x: 2.5,
+        v: -0.2,
+        theta: std::f64::consts::FRAC_PI_6,
+        omega: -0.3,
+        f_applied: 0.0,
+    };
+
+    /// Equal to 12 significant digits (the hand-worked numbers are exact decimals).
+    pub fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

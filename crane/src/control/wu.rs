@@ -173,23 +173,7 @@ mod tests {
     //! m = 8, L = 1.2, g = 9.8`), at a state with θ = 0 and one with θ = π/6
     //! (`sin = 1/2`, `cos = √3/2`), never by calling the law's own arithmetic.
     use super::*;
-
-    /// `x = 1, ẋ = 0.5, θ = 0, θ̇ = 0.2`.
-    const A: Measurement = Measurement {
-        x: 1.0,
-        v: 0.5,
-        theta: 0.0,
-        omega: 0.2,
-        f_applied: 0.0,
-    };
-    /// `x = 2.5, ẋ = −0.2, θ = π/6, θ̇ = −0.3`.
-    const B: Measurement = Measurement {
-        x: 2.5,
-        v: -0.2,
-        theta: std::f64::consts::FRAC_PI_6,
-        omega: -0.3,
-        f_applied: 0.0,
-    };
+    use crate::control::hand_worked::{A, B, close};
 
     fn wu(reading: WuReading) -> Wu {
         Wu::new(WuParams {
@@ -197,10 +181,6 @@ mod tests {
             ..WuParams::PAPER
         })
         .unwrap()
-    }
-
-    fn close(a: f64, b: f64) -> bool {
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
     }
 
     #[test]

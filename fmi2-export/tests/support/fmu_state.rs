@@ -263,30 +263,37 @@ pub fn continues_exactly<M: Model>(
     }
     assert_eq!(twin.everything(), expected[two_thirds], "before rewinding");
     twin.set_state(state);
-    assert_eq!(twin.everything(), expected[third], "fmi2SetFMUstate");
-    for k in third..n {
-        twin.step(k, &drive(k));
-        assert!(
-            twin.everything() == expected[k + 1],
-            "after fmi2SetFMUstate, step {k}"
-        );
-    }
-    twin.refuses_step(n, "after fmi2SetFMUstate");
+    continues(&twin, third, &expected, &drive, "fmi2SetFMUstate");
 
     let other = Instance::<M>::new("other");
     let restored = other.deserialize(&bytes);
     other.set_state(restored);
-    assert_eq!(
-        other.everything(),
-        expected[third],
-        "fmi2DeSerializeFMUstate"
+    continues(
+        &other,
+        third,
+        &expected,
+        &drive,
+        "fmi2DeSerializeFMUstate into another instance",
     );
-    for k in third..n {
-        other.step(k, &drive(k));
+}
+
+/// From step `from` on, `instance` must show what the reference showed at every step,
+/// and refuse the step past the stop time at the end.
+fn continues<M: Model>(
+    instance: &Instance<M>,
+    from: usize,
+    expected: &[Vec<u64>],
+    drive: &impl Fn(usize) -> Vec<(&'static str, f64)>,
+    after: &str,
+) {
+    let n = expected.len() - 1;
+    assert_eq!(instance.everything(), expected[from], "right after {after}");
+    for k in from..n {
+        instance.step(k, &drive(k));
         assert!(
-            other.everything() == expected[k + 1],
-            "after fmi2DeSerializeFMUstate into another instance, step {k}"
+            instance.everything() == expected[k + 1],
+            "after {after}, step {k}"
         );
     }
-    other.refuses_step(n, "after fmi2DeSerializeFMUstate");
+    instance.refuses_step(n, &format!("after {after}"));
 }
