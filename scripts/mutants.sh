@@ -3,9 +3,10 @@
 # if missing): every mutant cargo-mutants makes in crane/, fmi2-export/, fmu-plant/ and
 # fmu-controller/ (.cargo/mutants.toml says which files), each judged by the tests that
 # run in-process on the mutated code:
-#   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs),
-#                  without the snapshot of docs/reproduction.md, which only says that
-#                  something changed;
+#   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs)
+#                  and the model crates' (FMU states of every law, through crane's
+#                  Persist), without the snapshot of docs/reproduction.md, which only
+#                  says that something changed;
 #   fmi2-export    fmi2-export's tests and the model crates' (FMU states through the C
 #                  entry points in-process, golden XML, allocations);
 #   fmu-plant,     their own tests and fmi2-export's.
@@ -31,7 +32,8 @@ crates=("$@")
 shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
 for crate in "${crates[@]}"; do
   case "$crate" in
-    crane) tests=crane skip=(-- -- --skip committed_reproduction_is_current) ;;
+    crane) tests=crane,fmu-plant,fmu-controller
+      skip=(-- -- --skip committed_reproduction_is_current --skip packing_twice_gives_the_bytes_of_the_shipped_fmu) ;;
     fmi2-export) tests=fmi2-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
     fmu-plant|fmu-controller) tests=$crate,fmi2-export skip=("${shipped[@]}") ;;
     *) echo "unknown crate $crate: crane, fmi2-export, fmu-plant, fmu-controller" >&2; exit 2 ;;

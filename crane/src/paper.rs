@@ -206,3 +206,47 @@ pub fn simulate(
 ) -> Result<Outcome, Box<RunFailure>> {
     simulate_with(case, method.controller(), coupling)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_the_words_of_the_command_lines_and_tables() {
+        // crane-master parses the case names; the tables print all three.
+        let cases: Vec<_> = Case::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(cases, ["nominal", "light-short", "heavy-long", "disturbed"]);
+        let methods: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
+        assert_eq!(
+            methods,
+            [
+                "proposed (eps=0.1)",
+                "proposed (eps=4)",
+                "Wu et al.",
+                "Lei et al."
+            ]
+        );
+        let couplings: Vec<_> = Coupling::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(couplings, ["Gauss-Seidel", "Jacobi"]);
+    }
+
+    #[test]
+    fn the_two_proposed_methods_differ_in_epsilon_only() {
+        let params = |m: Method| match m.controller() {
+            Law::TdeSmc(c) => *c.params(),
+            other => panic!("{other:?}"),
+        };
+        let (printed, reproduced) = (
+            params(Method::ProposedPrinted),
+            params(Method::ProposedReproduced),
+        );
+        assert_eq!(printed.trajectory.epsilon, 0.1);
+        assert_eq!(reproduced.trajectory.epsilon, 4.0);
+        let mut same = reproduced;
+        same.trajectory.epsilon = 0.1;
+        assert_eq!(same, printed);
+        assert_eq!(printed, TdeSmcParams::PAPER);
+        assert!(matches!(Method::Wu.controller(), Law::Wu(_)));
+        assert!(matches!(Method::Lei.controller(), Law::Lei(_)));
+    }
+}

@@ -268,11 +268,6 @@ impl Plant {
         Ok(plant)
     }
 
-    /// The configuration it was built with.
-    pub fn config(&self) -> &PlantConfig {
-        &self.config
-    }
-
     /// The current state.
     pub fn state(&self) -> &State {
         &self.state
@@ -417,6 +412,48 @@ mod tests {
             ..PlantConfig::default()
         })
         .unwrap()
+    }
+
+    #[test]
+    fn energy_and_the_nominal_model_check_are_what_the_docs_say() {
+        // E = ½(M+m)v² + m L v ω cosθ + ½ m L² ω² + m g L (1 − cosθ) at θ = π/3 (cos = ½):
+        // 16 + 8·1.2·2·0.5·0.5 + 0.5·8·1.44·0.25 + 8·9.8·1.2·0.5 = 16 + 2.4 + 1.44 + 47.04.
+        let s = State {
+            x: 5.0,
+            v: 1.0,
+            theta: std::f64::consts::FRAC_PI_3,
+            omega: 0.5,
+        };
+        let e = CraneParams::NOMINAL.energy(&s);
+        assert!((e - (16.0 + 2.4 + 1.44 + 47.04)).abs() < 1e-12, "{e}");
+        let named = |p: CraneParams| match p.validate_as_nominal() {
+            Err(Error::Parameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let n = CraneParams::NOMINAL;
+        assert_eq!(
+            named(CraneParams {
+                cart_mass: 0.0,
+                ..n
+            }),
+            "M_nom"
+        );
+        assert_eq!(
+            named(CraneParams {
+                payload_mass: -1.0,
+                ..n
+            }),
+            "m_nom"
+        );
+        assert_eq!(
+            named(CraneParams {
+                cable_length: f64::NAN,
+                ..n
+            }),
+            "L_nom"
+        );
+        assert_eq!(named(CraneParams { gravity: 0.0, ..n }), "g_nom");
+        n.validate_as_nominal().unwrap();
     }
 
     #[test]

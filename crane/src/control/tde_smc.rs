@@ -255,6 +255,70 @@ mod tests {
     }
 
     #[test]
+    fn the_law_is_eq_18_worked_out_at_a_state() {
+        // No anti-sway term, so the reference is the trajectory's smooth part (tested in
+        // its own module); eq. (18) by hand on top of it.
+        let p = TdeSmcParams {
+            trajectory: TrajectoryParams {
+                k_theta: 0.0,
+                epsilon: 4.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        };
+        let mut c = TdeSmc::new(p).unwrap();
+        c.sample(0.0, &Measurement::default()).unwrap();
+        let y = Measurement {
+            x: 0.1,
+            v: 0.4,
+            theta: 0.05,
+            omega: -0.1,
+            f_applied: 60.0,
+        };
+        let out = c.sample(0.01, &y).unwrap();
+        let r = Trajectory::new(p.trajectory).unwrap().smooth(0.01);
+        // Ñ = 60 − 35 (0.4 − 0)/0.01 = −1340; e = 0.1 − x_r, ė = 0.4 − ẋ_r, s = ė + 10 e;
+        // F = Ñ + 35 (ẍ_r − 10 ė − 2 sgn(s) − 40 s).
+        let (e, e_dot) = (0.1 - r.x, 0.4 - r.v);
+        let s = e_dot + 10.0 * e;
+        let f = -1340.0 + 35.0 * (r.a - 10.0 * e_dot - 2.0 * s.signum() - 40.0 * s);
+        assert!((out.n_hat + 1340.0).abs() < 1e-9, "{out:?}");
+        assert!(
+            (out.e - e).abs() < 1e-15 && (out.s - s).abs() < 1e-12,
+            "{out:?}"
+        );
+        assert!(
+            (out.force - f).abs() < 1e-9 * f.abs(),
+            "{out:?}, by hand {f}"
+        );
+        assert_eq!(out.x_ref, r.x);
+    }
+
+    #[test]
+    fn a_force_limit_clamps_both_ways_for_every_law() {
+        use crate::control::{Law, Lei, LeiParams, Limited, Wu, WuParams};
+        let y = |x: f64| Measurement {
+            x,
+            ..Measurement::default()
+        };
+        let laws = [
+            Law::TdeSmc(TdeSmc::new(TdeSmcParams::PAPER).unwrap()),
+            Law::Wu(Wu::new(WuParams::PAPER).unwrap()),
+            Law::Lei(Lei::new(LeiParams::PAPER).unwrap()),
+        ];
+        for law in laws {
+            // Far behind the target the laws push forward; far beyond it, back.
+            for (x, limit) in [(-30.0, 2.0), (40.0, -2.0)] {
+                let mut c = Limited::new(law.clone(), Some(2.0)).unwrap();
+                assert_eq!(c.sample(0.0, &y(x)).unwrap().force, limit, "{law:?} at {x}");
+                let mut free = Limited::new(law.clone(), None).unwrap();
+                let f = free.sample(0.0, &y(x)).unwrap().force;
+                assert!(f.abs() > 2.0 && f.signum() == limit.signum(), "{f}");
+            }
+        }
+    }
+
+    #[test]
     fn estimate_pairs_the_acceleration_with_the_chosen_force() {
         let p = TdeSmcParams::PAPER;
         let mut applied = TdeSmc::new(p).unwrap();

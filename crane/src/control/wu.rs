@@ -211,6 +211,29 @@ mod tests {
     }
 
     #[test]
+    fn bad_gains_are_refused_by_name() {
+        let name = |p: WuParams| match Wu::new(p) {
+            Err(Error::Parameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let p = WuParams::PAPER;
+        assert_eq!(name(WuParams { k_d: 0.0, ..p }), "k_d");
+        assert_eq!(name(WuParams { k_e: -1.0, ..p }), "k_E");
+        assert_eq!(name(WuParams { k_p: f64::NAN, ..p }), "k_p");
+        assert_eq!(name(WuParams { lambda: 0.0, ..p }), "lambda");
+        assert_eq!(
+            name(WuParams {
+                p_d: f64::INFINITY,
+                ..p
+            }),
+            "P_d"
+        );
+        let mut q = p;
+        q.model.cable_length = 0.0;
+        assert_eq!(name(q), "L_nom");
+    }
+
+    #[test]
     fn samples_integrate_sin_theta_by_the_trapezoid() {
         // First sample at A (t = 0): ∫ = 0, u = 0.36 + 0.416 + 0.6 = 1.376, F = 33.024.
         // Second at B, 0.1 s later: ∫ = 0.1 (0 + 1/2) / 2 = 0.025,
