@@ -388,3 +388,119 @@ macro_rules! enum_parameter {
         }
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Model;
+    use crate::test_model::TestModel;
+
+    fn row(name: &str) -> &'static Variable<TestModel> {
+        TestModel::variables()
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+    }
+
+    #[test]
+    fn values_are_checked_against_type_and_declared_range() {
+        let (p, u, mode, flag) = (row("p"), row("u"), row("mode"), row("flag"));
+        // p in [0, 10]: both bounds in, just outside and non-finite out.
+        for ok in [0.0, 10.0, 5.5] {
+            p.check(Value::Real(ok)).unwrap();
+        }
+        for bad in [
+            -1e-12,
+            10.000001,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            let e = p.check(Value::Real(bad)).unwrap_err();
+            assert_eq!(e, format!("p = {bad} is out of range: allowed [0, 10]"));
+        }
+        // An input takes any value at set time (doStep refuses a non-finite one).
+        for any in [f64::NAN, f64::INFINITY, -1e300] {
+            u.check(Value::Real(any)).unwrap();
+        }
+        for code in 1..=3 {
+            mode.check(Value::Integer(code)).unwrap();
+        }
+        for bad in [0, 4, -1] {
+            assert!(
+                mode.check(Value::Integer(bad))
+                    .unwrap_err()
+                    .starts_with(&format!("mode = {bad} is out"))
+            );
+        }
+        flag.check(Value::Boolean(true)).unwrap();
+        flag.check(Value::Boolean(false)).unwrap();
+        for (v, wrong) in [
+            (p, Value::Integer(1)),
+            (mode, Value::Real(1.0)),
+            (flag, Value::Integer(1)),
+        ] {
+            assert_eq!(
+                v.check(wrong).unwrap_err(),
+                format!("{} is not of the type of this call", v.name)
+            );
+        }
+    }
+
+    #[test]
+    fn ranges_read_as_words() {
+        let real = |min, max, unit| Variable::<TestModel> {
+            ty: Type::Real { unit, min, max },
+            ..*row("y")
+        };
+        assert_eq!(real(Some(1.0), Some(2.5), Some("m")).range(), "[1, 2.5] m");
+        assert_eq!(real(Some(1.0), None, None).range(), ">= 1");
+        assert_eq!(real(None, Some(-2.0), Some("s")).range(), "<= -2 s");
+        assert_eq!(real(None, None, None).range(), "any finite value");
+        assert_eq!(row("flag").range(), "true or false");
+        assert_eq!(
+            row("mode").range(),
+            "1 = a: first; 2 = b: second; 3 = c: third"
+        );
+        assert_eq!(codes(&[("a", "x"), ("b", "y")], false), "1 = a, 2 = b");
+    }
+
+    #[test]
+    fn a_table_breaking_a_rule_is_refused_by_name() {
+        validate_table(TestModel::variables()).unwrap();
+        let with = |edit: fn(&mut Vec<Variable<TestModel>>)| {
+            let mut t: Vec<Variable<TestModel>> = TestModel::variables()
+                .iter()
+                .map(|v| Variable { ..*v })
+                .collect();
+            edit(&mut t);
+            validate_table(&t).unwrap_err()
+        };
+        assert!(with(|t| t[1].vr = 0).contains("p and q share value reference 0"));
+        assert!(with(|t| t[1].name = "p").contains("p is declared twice"));
+        assert!(with(|t| t[0].vr = 65_535).contains("above 65,534"));
+        assert!(with(|t| t[0].initial = Some(Initial::Approx)).contains("p: invalid causality"));
+        assert!(with(|t| t[2].initial = Some(Initial::Exact)).contains("u: invalid causality"));
+        assert!(with(|t| t[3].initial = None).contains("y: invalid causality"));
+        assert!(
+            with(|t| t[7].initial = Some(Initial::Exact)).contains("twice_p: invalid causality")
+        );
+        assert!(
+            with(|t| t[0].variability = Variability::Continuous).contains("p: invalid causality")
+        );
+        assert!(with(|t| t[3].set = t[0].set).contains("y: a setter exactly"));
+        assert!(with(|t| t[0].set = None).contains("p: a setter exactly"));
+        // A local of any variability is fine, a calculated parameter may be approx.
+        validate_table(&[Variable {
+            variability: Variability::Discrete,
+            initial: None,
+            ..*row("k")
+        }])
+        .unwrap();
+        validate_table(&[Variable {
+            initial: Some(Initial::Approx),
+            ..*row("twice_p")
+        }])
+        .unwrap();
+    }
+}

@@ -480,3 +480,71 @@ impl Model for ControllerFmu {
 }
 
 fmi2_export::export_fmi2!(ControllerFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The first force of the FMU's law against the same law built directly.
+    fn first_force(fmu: &mut ControllerFmu, direct: Law) -> (f64, f64) {
+        fmu.y = Measurement {
+            x: 0.4,
+            v: 0.1,
+            theta: 0.05,
+            omega: -0.2,
+            f_applied: 0.0,
+        };
+        fmu.initialize(0.0).unwrap();
+        fmu.do_step(0.0, 1e-3).unwrap();
+        let mut direct = Limited::new(direct, None).unwrap();
+        (fmu.out.force, direct.sample(0.0, &fmu.y).unwrap().force)
+    }
+
+    #[test]
+    fn the_baselines_use_the_nominal_model_and_the_target_set_on_the_fmu() {
+        let model = CraneParams {
+            payload_mass: 20.0,
+            cable_length: 1.8,
+            ..CraneParams::NOMINAL
+        };
+        let p_d = 5.0;
+        let mut fmu = ControllerFmu {
+            law: LawChoice::Wu,
+            nominal: model,
+            ..ControllerFmu::default()
+        };
+        fmu.tde.trajectory.p_d = p_d;
+        let wu = Wu::new(WuParams {
+            model,
+            p_d,
+            ..WuParams::PAPER
+        })
+        .unwrap();
+        let (a, b) = first_force(&mut fmu, Law::Wu(wu));
+        assert_eq!(a, b);
+        assert_eq!(fmu.out.x_ref, p_d);
+        let mut fmu = ControllerFmu {
+            law: LawChoice::Lei,
+            nominal: model,
+            ..ControllerFmu::default()
+        };
+        fmu.tde.trajectory.p_d = p_d;
+        let lei = Lei::new(LeiParams {
+            model,
+            p_d,
+            ..LeiParams::PAPER
+        })
+        .unwrap();
+        let (a, b) = first_force(&mut fmu, Law::Lei(lei));
+        assert_eq!(a, b);
+        // Against the paper's nominal model and target the force differs.
+        let paper = Wu::new(WuParams::PAPER).unwrap();
+        let mut fmu = ControllerFmu {
+            law: LawChoice::Wu,
+            nominal: model,
+            ..ControllerFmu::default()
+        };
+        let (a, b) = first_force(&mut fmu, Law::Wu(paper));
+        assert_ne!(a, b);
+    }
+}

@@ -251,3 +251,38 @@ impl Model for PlantFmu {
 }
 
 fmi2_export::export_fmi2!(PlantFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crane::plant::State;
+
+    #[test]
+    fn before_initialisation_the_outputs_are_the_initial_state_with_every_disturbance() {
+        let mut fmu = PlantFmu::default();
+        fmu.config.disturbance = DisturbanceModel::Paper;
+        fmu.config.initial = State {
+            x: 0.3,
+            v: 0.5,
+            theta: 0.1,
+            omega: -0.2,
+        };
+        (fmu.d1_ext, fmu.d2_ext) = (2.0, -0.75);
+        let (d1, d2) = fmu
+            .config
+            .disturbance
+            .evaluate(&fmu.config.params, &fmu.config.initial);
+        let y = fmu.outputs();
+        assert_eq!(y.state, fmu.config.initial);
+        assert_eq!((y.d1, y.d2, y.f_applied), (d1 + 2.0, d2 - 0.75, 0.0));
+        assert!(d1 != 0.0 && d2 != 0.0);
+        // After initialisation the plant reports the same.
+        fmu.initialize(0.0).unwrap();
+        fmu.plant
+            .as_mut()
+            .unwrap()
+            .set_external_disturbance(2.0, -0.75)
+            .unwrap();
+        assert_eq!(fmu.outputs(), y);
+    }
+}
