@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{6abe2f0b-16e0-9b3a-2e94-4c787816a6f9}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{0bb1dd70-d5fa-6d70-6699-7bb91485a2b3}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -30,6 +30,9 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -95,7 +98,7 @@
     <ScalarVariable name="omega" valueReference="23" description="Swing rate" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <ScalarVariable name="F_applied" valueReference="24" description="Force integrated over the last step (0 before the first)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="F_applied" valueReference="24" description="Force integrated over the last step, through the drive if set (0 before the first)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="d1" valueReference="25" description="Total matched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated">
@@ -103,6 +106,36 @@
     </ScalarVariable>
     <ScalarVariable name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_resolution" valueReference="30" description="Encoder resolution of x_meas (0: exact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_resolution" valueReference="31" description="Resolution of theta_meas (0: exact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_noise" valueReference="32" description="Standard deviation of the Gaussian noise on x_meas" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_noise" valueReference="33" description="Standard deviation of the Gaussian noise on theta_meas" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise_seed" valueReference="34" description="Seed of the sensor noise: the same seed gives the same run" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2147483647" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_drive" valueReference="35" description="Time constant of the drive&apos;s first-order lag between F and the applied force (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_drive_max" valueReference="36" description="Drive saturation |F_applied| &lt;= F_drive_max (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" max="1000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dF_drive_max" valueReference="37" description="Drive rate limit on the applied force (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/s" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -114,6 +147,8 @@
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="14"/>
@@ -123,6 +158,8 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

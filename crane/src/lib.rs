@@ -6,6 +6,7 @@
 //! reference runner and the paper's experiments.
 //!
 //! - [`plant`]: the exact nonlinear crane, disturbances, RK4 integrator;
+//! - [`rig`]: a real rig's position sensors (resolution, noise) and drive (lag, limits);
 //! - [`trajectory`]: the anti-sway reference trajectory (eq. 23);
 //! - [`control`]: the proposed TDE-SMC and the baselines of Wu et al. and Lei et al.;
 //! - [`metrics`]: `t_s`, `M_p`, `θ_max`, `E_ss`;
@@ -22,6 +23,7 @@ pub mod paper;
 pub mod persist;
 pub mod plant;
 pub mod reproduction;
+pub mod rig;
 pub mod runner;
 pub mod trajectory;
 

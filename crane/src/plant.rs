@@ -32,6 +32,7 @@
 
 use crate::error::{Error, finite_input, finite_parameter, positive};
 use crate::persist::{Persist, take};
+use crate::rig::{Drive, DriveParams, SensorParams, Sensors};
 
 /// Physical parameters of the crane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -191,6 +192,10 @@ pub struct PlantConfig {
     pub h_max: f64,
     /// State at `t = 0`.
     pub initial: State,
+    /// The rig's position sensors ([`SensorParams::IDEAL`]: exact).
+    pub sensors: SensorParams,
+    /// The rig's drive ([`DriveParams::IDEAL`]: none).
+    pub drive: DriveParams,
 }
 
 impl Default for PlantConfig {
@@ -200,6 +205,8 @@ impl Default for PlantConfig {
             disturbance: DisturbanceModel::None,
             h_max: PlantConfig::DEFAULT_H_MAX,
             initial: State::default(),
+            sensors: SensorParams::IDEAL,
+            drive: DriveParams::IDEAL,
         }
     }
 }
@@ -226,7 +233,8 @@ impl PlantConfig {
         finite_parameter("v0", self.initial.v)?;
         finite_parameter("theta0", self.initial.theta)?;
         finite_parameter("omega0", self.initial.omega)?;
-        Ok(())
+        self.sensors.validate()?;
+        self.drive.validate()
     }
 }
 
@@ -241,15 +249,21 @@ pub struct PlantOutputs {
     pub d1: f64,
     /// Total mismatched disturbance at the end of the last step, `d2` [N·m].
     pub d2: f64,
+    /// The cart position as the rig's encoder reads it, `x_meas` [m].
+    pub x_meas: f64,
+    /// The swing angle as the rig's angle sensor reads it, `θ_meas` [rad].
+    pub theta_meas: f64,
 }
 
-/// The crane with its integrator.
+/// The crane with its integrator, sensors and drive.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plant {
     config: PlantConfig,
     state: State,
     d1_ext: f64,
     d2_ext: f64,
+    sensors: Sensors,
+    drive: Drive,
     outputs: PlantOutputs,
 }
 
@@ -262,9 +276,12 @@ impl Plant {
             state: config.initial,
             d1_ext: 0.0,
             d2_ext: 0.0,
+            sensors: Sensors::new(config.sensors)?,
+            drive: Drive::new(config.drive)?,
             outputs: PlantOutputs::default(),
         };
-        plant.outputs = plant.outputs_at(0.0);
+        let measured = plant.measure();
+        plant.outputs = plant.outputs_at(0.0, measured);
         Ok(plant)
     }
 
@@ -283,7 +300,8 @@ impl Plant {
     pub fn set_external_disturbance(&mut self, d1_ext: f64, d2_ext: f64) -> Result<(), Error> {
         self.d1_ext = finite_input("d1_ext", d1_ext)?;
         self.d2_ext = finite_input("d2_ext", d2_ext)?;
-        self.outputs = self.outputs_at(self.outputs.f_applied);
+        let measured = (self.outputs.x_meas, self.outputs.theta_meas);
+        self.outputs = self.outputs_at(self.outputs.f_applied, measured);
         Ok(())
     }
 
@@ -307,15 +325,27 @@ impl Plant {
         Ok(n as u32)
     }
 
-    /// Integrates over `[t, t + h]` with `force` held constant. On error the plant is
+    /// Integrates over `[t, t + h]` with the command `force` held constant (through
+    /// the drive, if it is not ideal), then samples the sensors. On error the plant is
     /// left exactly as it was.
     pub fn step(&mut self, force: f64, h: f64) -> Result<(), Error> {
         finite_input("F", force)?;
         let n = self.substeps(h)?;
         let dt = h / f64::from(n);
         let mut s = self.state;
-        for _ in 0..n {
-            s = self.rk4(&s, force, dt);
+        let (mut drive, mut applied) = (self.drive, force);
+        if drive.params().is_ideal() {
+            for _ in 0..n {
+                s = self.rk4(&s, force, dt);
+            }
+        } else {
+            let mut sum = 0.0;
+            for _ in 0..n {
+                let f = drive.advance(force, dt);
+                s = self.rk4(&s, f, dt);
+                sum += f;
+            }
+            applied = sum / f64::from(n);
         }
         if !s.is_finite() {
             return Err(Error::Diverged {
@@ -323,8 +353,15 @@ impl Plant {
             });
         }
         self.state = s;
-        self.outputs = self.outputs_at(force);
+        self.drive = drive;
+        let measured = self.measure();
+        self.outputs = self.outputs_at(applied, measured);
         Ok(())
+    }
+
+    /// One reading of the sensors in the current state.
+    fn measure(&mut self) -> (f64, f64) {
+        self.sensors.measure(self.state.x, self.state.theta)
     }
 
     /// `(ẋ, v̇, θ̇, ω̇)` in state `s`.
@@ -356,7 +393,7 @@ impl Plant {
         }
     }
 
-    fn outputs_at(&self, f_applied: f64) -> PlantOutputs {
+    fn outputs_at(&self, f_applied: f64, (x_meas, theta_meas): (f64, f64)) -> PlantOutputs {
         let (d1, d2) = self
             .config
             .disturbance
@@ -366,6 +403,8 @@ impl Plant {
             f_applied,
             d1: d1 + self.d1_ext,
             d2: d2 + self.d2_ext,
+            x_meas,
+            theta_meas,
         }
     }
 }
@@ -373,6 +412,7 @@ impl Plant {
 impl Persist for Plant {
     fn save(&self, out: &mut Vec<f64>) {
         let s = &self.state;
+        let y = &self.outputs;
         out.extend([
             s.x,
             s.v,
@@ -380,20 +420,48 @@ impl Persist for Plant {
             s.omega,
             self.d1_ext,
             self.d2_ext,
-            self.outputs.f_applied,
+            y.f_applied,
+            y.x_meas,
+            y.theta_meas,
         ]);
+        self.sensors.save(out);
+        self.drive.save(out);
     }
 
     fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
-        let words: [f64; 7] = take(words, "plant state")?;
-        let names = ["x", "v", "theta", "omega", "d1_ext", "d2_ext", "F_applied"];
-        for (name, value) in names.into_iter().zip(words) {
+        let values: [f64; 9] = take(words, "plant state")?;
+        let names = [
+            "x",
+            "v",
+            "theta",
+            "omega",
+            "d1_ext",
+            "d2_ext",
+            "F_applied",
+            "x_meas",
+            "theta_meas",
+        ];
+        for (name, value) in names.into_iter().zip(values) {
             finite_input(name, value)?;
         }
-        let [x, v, theta, omega, d1_ext, d2_ext, f_applied] = words;
+        let (mut sensors, mut drive) = (self.sensors, self.drive);
+        sensors.restore(words)?;
+        drive.restore(words)?;
+        let [
+            x,
+            v,
+            theta,
+            omega,
+            d1_ext,
+            d2_ext,
+            f_applied,
+            x_meas,
+            theta_meas,
+        ] = values;
         self.state = State { x, v, theta, omega };
         (self.d1_ext, self.d2_ext) = (d1_ext, d2_ext);
-        self.outputs = self.outputs_at(f_applied);
+        (self.sensors, self.drive) = (sensors, drive);
+        self.outputs = self.outputs_at(f_applied, (x_meas, theta_meas));
         Ok(())
     }
 }
@@ -618,6 +686,77 @@ mod tests {
         assert!(
             (energy_change - work).abs() < 1e-6 * work.abs().max(1.0) && worst < 1e-7,
             "energy changed by {energy_change} J, work {work} J, worst step {worst:e} J"
+        );
+    }
+
+    #[test]
+    fn the_rig_sensors_are_seeded_and_read_once_per_step() {
+        use crate::rig::SensorParams;
+        let run = |seed: u64| {
+            let mut plant = Plant::new(PlantConfig {
+                sensors: SensorParams {
+                    x_resolution: 1e-4,
+                    x_noise: 2e-4,
+                    theta_noise: 1e-3,
+                    seed,
+                    ..SensorParams::IDEAL
+                },
+                ..PlantConfig::default()
+            })
+            .unwrap();
+            let mut readings = vec![(plant.outputs().x_meas, plant.outputs().theta_meas)];
+            for k in 0..200 {
+                plant.step(20.0 * libm::sin(k as f64 * 0.01), 1e-3).unwrap();
+                // Changing the external disturbance recomputes the outputs, not the noise.
+                let before = *plant.outputs();
+                plant.set_external_disturbance(0.0, 0.0).unwrap();
+                assert_eq!(plant.outputs().x_meas, before.x_meas);
+                readings.push((plant.outputs().x_meas, plant.outputs().theta_meas));
+            }
+            (readings, *plant.state())
+        };
+        let (a, state_a) = run(3);
+        let (b, state_b) = run(3);
+        let (c, state_c) = run(4);
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        // The noise is in the readings only, never in the crane.
+        assert_eq!(state_a, state_b);
+        assert_eq!(state_a, state_c);
+        assert!(
+            a.iter()
+                .all(|(x, _)| (x / 1e-4 - libm::round(x / 1e-4)).abs() < 1e-6)
+        );
+    }
+
+    #[test]
+    fn the_drive_lag_is_what_the_cart_feels_and_f_applied_reports() {
+        use crate::rig::DriveParams;
+        let tau = 5e-3;
+        let mut plant = Plant::new(PlantConfig {
+            drive: DriveParams {
+                tau,
+                ..DriveParams::IDEAL
+            },
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        let mut ideal = Plant::new(PlantConfig::default()).unwrap();
+        for k in 0..20 {
+            plant.step(10.0, 1e-3).unwrap();
+            ideal.step(10.0, 1e-3).unwrap();
+            // The mean of 10 (1 − e^(−t/τ)) over [t_k, t_k + h].
+            let (t0, t1) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
+            let mean = 10.0 - 10.0 * tau / 1e-3 * (libm::exp(-t0 / tau) - libm::exp(-t1 / tau));
+            let got = plant.outputs().f_applied;
+            assert!((got - mean).abs() < 1e-12, "step {k}: {got} against {mean}");
+        }
+        assert_eq!(ideal.outputs().f_applied, 10.0);
+        // The lagged cart is behind the ideal one by about τ of its velocity's worth.
+        let (lag, free) = (plant.state().x, ideal.state().x);
+        assert!(
+            lag < free && free - lag < 1.01 * tau * ideal.state().v,
+            "{lag} {free}"
         );
     }
 

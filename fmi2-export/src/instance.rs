@@ -291,7 +291,10 @@ fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {
     matches!(
         (v.ty, kind),
         (Type::Real { .. }, Value::Real(_))
-            | (Type::Choice { .. }, Value::Integer(_))
+            | (
+                Type::Choice { .. } | Type::Integer { .. },
+                Value::Integer(_)
+            )
             | (Type::Boolean, Value::Boolean(_))
     )
 }

@@ -147,7 +147,10 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let word = next(v.name)?;
         let value = match v.ty {
             Type::Real { .. } => Value::Real(word),
-            Type::Choice { .. } if word.fract() == 0.0 && word.abs() < 1e9 => {
+            Type::Choice { .. } | Type::Integer { .. }
+                if word.fract() == 0.0
+                    && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&word) =>
+            {
                 Value::Integer(word as i32)
             }
             Type::Boolean if word == 0.0 || word == 1.0 => Value::Boolean(word == 1.0),

@@ -84,6 +84,13 @@ pub enum Type {
         /// `(item name, description)`; the first item has code 1.
         items: &'static [(&'static str, &'static str)],
     },
+    /// `<Integer>` with a range (a count or a seed, not a choice).
+    Integer {
+        /// Smallest allowed value.
+        min: i32,
+        /// Largest allowed value.
+        max: i32,
+    },
     /// `<Boolean>`.
     Boolean,
 }
@@ -143,6 +150,7 @@ impl<M> Variable<M> {
             (Type::Choice { items, .. }, Value::Integer(v)) => {
                 (1..=items.len() as i32).contains(&v)
             }
+            (Type::Integer { min, max }, Value::Integer(v)) => (min..=max).contains(&v),
             (Type::Boolean, Value::Boolean(_)) => true,
             _ => false,
         };
@@ -158,7 +166,7 @@ impl<M> Variable<M> {
         };
         match (self.ty, value) {
             (Type::Real { .. }, Value::Real(_))
-            | (Type::Choice { .. }, Value::Integer(_))
+            | (Type::Choice { .. } | Type::Integer { .. }, Value::Integer(_))
             | (Type::Boolean, Value::Boolean(_)) => format!(
                 "{} = {shown} is out of range: allowed {}",
                 self.name,
@@ -182,6 +190,9 @@ impl<M> Variable<M> {
                 };
             }
             Type::Choice { items, .. } => s = codes(items, true),
+            Type::Integer { min, max } => {
+                let _ = write!(s, "integers in [{min}, {max}]");
+            }
             Type::Boolean => s.push_str("true or false"),
         }
         s

@@ -7,10 +7,16 @@
 //! outputs are states (no direct feedthrough): `x, v, theta, omega`, the force
 //! integrated over the last step `F_applied` (what the TDE needs under any coupling),
 //! and the total disturbances `d1, d2` at the end of the step.
+//!
+//! A rig, off by default ([`crane::rig`]): `x_meas`, `theta_meas` are the position
+//! sensors' readings (resolution, seeded Gaussian noise drawn once per communication
+//! point; the noise generator is part of the FMU state), and a drive (lag `tau_drive`,
+//! saturation `F_drive_max`, rate limit `dF_drive_max`) stands between `F` and the
+//! force applied; `F_applied` is then what the drive applied.
 
 use crane::persist::Persist;
 use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
-use fmi2_export::table::{ModelInfo, Variable};
+use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
 use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// The plant FMU's data: parameters, inputs and, after initialisation, the plant.
@@ -36,6 +42,9 @@ impl PlantFmu {
                     f_applied: 0.0,
                     d1: d1 + self.d1_ext,
                     d2: d2 + self.d2_ext,
+                    // The sensors are first read at initialisation.
+                    x_meas: c.initial.x,
+                    theta_meas: c.initial.theta,
                 }
             }
         }
@@ -50,7 +59,7 @@ const DISTURBANCES: &[(&str, &str)] = &[
     ("paper", "Friction and drag of the paper's section 6.4"),
 ];
 
-static VARIABLES: [Variable<PlantFmu>; 20] = [
+static VARIABLES: [Variable<PlantFmu>; 30] = [
     real_parameter!(
         0,
         "M",
@@ -184,7 +193,7 @@ static VARIABLES: [Variable<PlantFmu>; 20] = [
     real_output!(
         24,
         "F_applied",
-        "Force integrated over the last step (0 before the first)",
+        "Force integrated over the last step, through the drive if set (0 before the first)",
         Some("N"),
         |m: &PlantFmu| m.outputs().f_applied
     ),
@@ -201,6 +210,101 @@ static VARIABLES: [Variable<PlantFmu>; 20] = [
         "Total mismatched disturbance at the end of the last step",
         Some("N.m"),
         |m: &PlantFmu| m.outputs().d2
+    ),
+    real_output!(
+        27,
+        "x_meas",
+        "Cart position as the rig's encoder reads it (resolution, noise; x without them)",
+        Some("m"),
+        |m: &PlantFmu| m.outputs().x_meas
+    ),
+    real_output!(
+        28,
+        "theta_meas",
+        "Swing angle as the rig's angle sensor reads it (resolution, noise; theta without them)",
+        Some("rad"),
+        |m: &PlantFmu| m.outputs().theta_meas
+    ),
+    real_parameter!(
+        30,
+        "x_resolution",
+        "Encoder resolution of x_meas (0: exact)",
+        Some("m"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.x_resolution
+    ),
+    real_parameter!(
+        31,
+        "theta_resolution",
+        "Resolution of theta_meas (0: exact)",
+        Some("rad"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.theta_resolution
+    ),
+    real_parameter!(
+        32,
+        "x_noise",
+        "Standard deviation of the Gaussian noise on x_meas",
+        Some("m"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.x_noise
+    ),
+    real_parameter!(
+        33,
+        "theta_noise",
+        "Standard deviation of the Gaussian noise on theta_meas",
+        Some("rad"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.theta_noise
+    ),
+    Variable {
+        vr: 34,
+        name: "noise_seed",
+        description: "Seed of the sensor noise: the same seed gives the same run",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        ty: Type::Integer {
+            min: 0,
+            max: i32::MAX,
+        },
+        get: |m| Value::Integer(m.config.sensors.seed as i32),
+        set: Some(|m, v| {
+            if let Value::Integer(i) = v {
+                m.config.sensors.seed = i as u64;
+            }
+        }),
+    },
+    real_parameter!(
+        35,
+        "tau_drive",
+        "Time constant of the drive's first-order lag between F and the applied force (0: none)",
+        Some("s"),
+        Some(0.0),
+        Some(10.0),
+        config.drive.tau
+    ),
+    real_parameter!(
+        36,
+        "F_drive_max",
+        "Drive saturation |F_applied| <= F_drive_max (0: none)",
+        Some("N"),
+        Some(0.0),
+        Some(1e9),
+        config.drive.force_max
+    ),
+    real_parameter!(
+        37,
+        "dF_drive_max",
+        "Drive rate limit on the applied force (0: none)",
+        Some("N/s"),
+        Some(0.0),
+        Some(1e12),
+        config.drive.rate_max
     ),
 ];
 

@@ -1,5 +1,6 @@
 //! FMU states mean what they say for the plant: its state, `F_applied`, the external
-//! disturbances and the paper's friction and drag continue exactly as the uninterrupted
+//! disturbances, the paper's friction and drag, the sensors' noise generator and the
+//! drive continue exactly as the uninterrupted
 //! instance after get/set and serialize/deserialize, up to and past the stop time
 //! (`fmi2-export/tests/support/fmu_state.rs`).
 
@@ -27,6 +28,18 @@ fn the_plant_continues_exactly_after_get_set_and_serialize() {
             Real("v0", -0.2),
         ][..],
         &[Real("m", 2.0), Real("L", 0.8), Real("h_max", 3e-4)][..],
+        // The rig: quantised, noisy sensors (their generator continues exactly) and a
+        // drive with lag, saturation and rate limit.
+        &[
+            Real("x_resolution", 1e-4),
+            Real("theta_resolution", 8.7e-4),
+            Real("x_noise", 2e-4),
+            Real("theta_noise", 1.7e-3),
+            Integer("noise_seed", 12345),
+            Real("tau_drive", 5e-3),
+            Real("F_drive_max", 30.0),
+            Real("dF_drive_max", 4000.0),
+        ][..],
     ] {
         continues_exactly::<PlantFmu>(settings, 300, drive);
     }

@@ -76,6 +76,11 @@ const UNITS: &[Unit] = &[
         display: None,
     },
     Unit {
+        name: "N/s",
+        base: &[("kg", 1), ("m", 1), ("s", -3)],
+        display: None,
+    },
+    Unit {
         name: "N.m",
         base: &[("kg", 1), ("m", 2), ("s", -2)],
         display: None,
@@ -322,6 +327,11 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
                 typed.push(("declaredType", name.into()));
                 typed.push(("min", "1".into()));
                 typed.push(("max", items.len().to_string()));
+                "Integer"
+            }
+            Type::Integer { min, max } => {
+                typed.push(("min", min.to_string()));
+                typed.push(("max", max.to_string()));
                 "Integer"
             }
             Type::Boolean => "Boolean",

@@ -147,7 +147,7 @@ impl<M: Model> Instance<M> {
                         assert_eq!(s, FMI2_OK, "{}", v.name);
                         x.to_bits()
                     }
-                    Type::Choice { .. } | Type::Boolean => {
+                    Type::Choice { .. } | Type::Integer { .. } | Type::Boolean => {
                         let (kind, call) = match v.ty {
                             Type::Boolean => (Value::Boolean(false), "fmi2GetBoolean"),
                             _ => (Value::Integer(0), "fmi2GetInteger"),
