@@ -373,9 +373,9 @@ mod tests {
         })
         .unwrap();
         let mean = d.advance(100.0, 0.005);
-        let end = 100.0 * (1.0 - (-1.0f64).exp());
+        let end = 100.0 * (1.0 - libm::exp(-1.0));
         assert!((d.applied - end).abs() < 1e-12, "{}", d.applied);
-        assert!((mean - 100.0 * (-1.0f64).exp()).abs() < 1e-12, "{mean}");
+        assert!((mean - 100.0 * libm::exp(-1.0)).abs() < 1e-12, "{mean}");
         // Saturation, both signs.
         let mut s = Drive::new(DriveParams {
             force_max: 200.0,
