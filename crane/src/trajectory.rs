@@ -7,6 +7,16 @@
 //! ẍ_r  = k_a · (sech²(a) − sech²(a − b)) + k_θ θ̇
 //! ```
 //!
+//! Optionally (off by default) the anti-sway integral is washed out with a time
+//! constant `T_w`, so that it returns to 0 once the swing has died out and `x_r` ends at
+//! `P_d` (the pure integral keeps what it gathered: under friction the cart then stops
+//! short of the target):
+//!
+//! ```text
+//! İ = θ − I/T_w,   x_r = x_s + k_θ I,   ẋ_r = ẋ_s + k_θ (θ − I/T_w),
+//! ẍ_r = ẍ_s + k_θ (θ̇ − (θ − I/T_w)/T_w)                             (T_w = 0: I = ∫θ)
+//! ```
+//!
 //! `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2` (with `|a| − |a − b| = ±b` taken
 //! exactly), and `tanh`, `sech²` from the same `e^(−2|z|)`, keep every term finite for
 //! any `t ≥ 0` (t = 1e6 s included). As `t → ∞`,
@@ -28,6 +38,8 @@ pub struct TrajectoryParams {
     pub epsilon: f64,
     /// Gain of the swing-angle integral `k_θ` [m/(rad·s)].
     pub k_theta: f64,
+    /// Wash-out time constant of that integral `T_w` [s] (0: the pure integral).
+    pub theta_washout: f64,
 }
 
 impl TrajectoryParams {
@@ -45,6 +57,7 @@ impl TrajectoryParams {
         k_a: 0.8,
         epsilon: Self::EPSILON_PRINTED,
         k_theta: 3.5,
+        theta_washout: 0.0,
     };
 
     /// Checks `P_d, ϵ` finite, `k_v, k_a > 0`, `k_θ ≥ 0`.
@@ -54,6 +67,7 @@ impl TrajectoryParams {
         positive("k_a", self.k_a)?;
         finite_parameter("epsilon", self.epsilon)?;
         non_negative("k_theta", self.k_theta)?;
+        non_negative("theta_washout", self.theta_washout)?;
         Ok(())
     }
 }
@@ -137,14 +151,21 @@ impl Trajectory {
         }
     }
 
-    /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`.
+    /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`, or with a wash-out
+    /// `k_θ (I, İ, Ï)` (module docs); `theta_integral` is `∫θ` or `I`.
     pub fn reference(&self, t: f64, theta_integral: f64, theta: f64, omega: f64) -> Reference {
         let s = self.smooth(t);
-        let k = self.params.k_theta;
+        let (k, t_w) = (self.params.k_theta, self.params.theta_washout);
+        let (rate, accel) = if t_w > 0.0 {
+            let rate = theta - theta_integral / t_w;
+            (rate, omega - rate / t_w)
+        } else {
+            (theta, omega)
+        };
         Reference {
             x: s.x + k * theta_integral,
-            v: s.v + k * theta,
-            a: s.a + k * omega,
+            v: s.v + k * rate,
+            a: s.a + k * accel,
         }
     }
 }

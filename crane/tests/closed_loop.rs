@@ -220,3 +220,58 @@ fn every_method_and_case_runs_to_the_end_with_finite_samples() {
         }
     }
 }
+
+/// The TDE-SMC (ϵ = 4) with the anti-sway integral washed out over `t_w` on the crane
+/// with payload `m` and the paper's friction and drag (or none): final |x − P_d| after
+/// `seconds`, and θ_max.
+fn washed_out(t_w: f64, m: f64, friction: bool, seconds: usize) -> (f64, f64) {
+    use crane::plant::{DisturbanceModel, Plant};
+    let params = TdeSmcParams {
+        trajectory: TrajectoryParams {
+            epsilon: 4.0,
+            theta_washout: t_w,
+            ..TrajectoryParams::PAPER
+        },
+        ..TdeSmcParams::PAPER
+    };
+    let mut config = Case::Nominal.plant();
+    config.params.payload_mass = m;
+    if friction {
+        config.disturbance = DisturbanceModel::Paper;
+    }
+    let mut plant = Plant::new(config).unwrap();
+    let mut law = Law::TdeSmc(TdeSmc::new(params).unwrap());
+    let steps = seconds * 1000;
+    let trace =
+        crane::runner::run(&mut plant, &mut law, Coupling::GaussSeidel, 1e-3, steps).unwrap();
+    let x = trace.x();
+    let theta_max = trace
+        .theta()
+        .iter()
+        .fold(0.0_f64, |a, t| a.max(t.abs()))
+        .to_degrees();
+    ((x[x.len() - 1] - 3.0).abs(), theta_max)
+}
+
+#[test]
+fn a_washed_out_anti_sway_integral_ends_at_the_target() {
+    for m in [1.0, 8.0, 40.0] {
+        let (stuck, theta_paper) = washed_out(0.0, m, true, 20);
+        let (friction, theta) = washed_out(2.0, m, true, 20);
+        let (free, _) = washed_out(2.0, m, false, 20);
+        let (later, _) = washed_out(2.0, m, false, 40);
+        println!(
+            "m = {m} kg: final error {stuck:.4} m with the integral, {friction:.2e} m washed out \
+             ({free:.2e} m without friction, {later:.2e} m at 40 s); θ_max {theta_paper:.2}° → \
+             {theta:.2}°"
+        );
+        // With the integral the cart stops short under friction (the issue's 0.454 m at
+        // 1 kg); washed out it ends at P_d, and without friction converges onto it.
+        assert!(stuck > 0.01, "m = {m}: {stuck}");
+        assert!(friction < 5e-3, "m = {m}: {friction}");
+        assert!(
+            free < 1e-3 && later < free / 10.0,
+            "m = {m}: {free} {later}"
+        );
+    }
+}

@@ -8,14 +8,18 @@
 //!
 //! - [`TdeSmc`]: the proposed time-delay-estimation sliding-mode controller;
 //! - [`Wu`], [`Lei`]: the two model-based baselines, as reconstructed
-//!   (`docs/baselines.md`).
+//!   (`docs/baselines.md`);
+//! - [`Limited`]: any of them behind an actuator limit;
+//! - [`Observed`]: that behind an [`Estimator`] of the velocities from the positions.
 
+mod estimator;
 mod lei;
 mod tde_smc;
 mod wu;
 
+pub use estimator::{Estimator, EstimatorChoice, EstimatorParams};
 pub use lei::{Lei, LeiParams, LeiReading};
-pub use tde_smc::{ForceSource, TdeSmc, TdeSmcParams};
+pub use tde_smc::{ForceSource, Switching, TdeSmc, TdeSmcParams};
 pub use wu::{Wu, WuParams, WuReading};
 
 use crate::error::{Error, finite_input};
@@ -49,12 +53,14 @@ impl Measurement {
     }
 }
 
+/// What the controller receives from the plant: the positions as the rig's sensors read
+/// them (the true ones with ideal sensors), the velocities, and `F_applied`.
 impl From<&PlantOutputs> for Measurement {
     fn from(y: &PlantOutputs) -> Self {
         Self {
-            x: y.state.x,
+            x: y.x_meas,
             v: y.state.v,
-            theta: y.state.theta,
+            theta: y.theta_meas,
             omega: y.state.omega,
             f_applied: y.f_applied,
         }
@@ -147,6 +153,41 @@ impl Persist for Limited {
     }
 }
 
+/// A law (with its limit) behind an estimator: the law samples what the estimator makes
+/// of the measurement ([`EstimatorChoice::Measured`]: the measurement itself).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observed {
+    /// The estimator.
+    pub estimator: Estimator,
+    /// The law and its limit.
+    pub controller: Limited,
+}
+
+impl Controller for Observed {
+    fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        let before = self.estimator;
+        let seen = self.estimator.estimate(t, y)?;
+        self.controller
+            .sample(t, &seen)
+            .inspect_err(|_| self.estimator = before)
+    }
+}
+
+impl Persist for Observed {
+    fn save(&self, out: &mut Vec<f64>) {
+        self.estimator.save(out);
+        self.controller.save(out);
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let mut estimator = self.estimator;
+        estimator.restore(words)?;
+        self.controller.restore(words)?;
+        self.estimator = estimator;
+        Ok(())
+    }
+}
+
 /// `sgn` with `sgn(0) = 0` (paper eq. 14).
 #[inline]
 pub(crate) fn sgn(s: f64) -> f64 {
@@ -222,6 +263,18 @@ impl Integral {
     /// (`None` at the first sample); commit it with [`Integral::commit`].
     pub(crate) fn peek(&self, dt: Option<f64>, y: f64) -> f64 {
         dt.map_or(0.0, |dt| self.value + 0.5 * dt * (self.last + y))
+    }
+
+    /// As [`Integral::peek`] for the washed-out integral `İ = y − I/T` (`t_w = T`;
+    /// 0: the pure integral): the trapezoid on `e^(−s/T) y`, exact for the decay.
+    pub(crate) fn peek_washed_out(&self, dt: Option<f64>, y: f64, t_w: f64) -> f64 {
+        match dt {
+            Some(dt) if t_w > 0.0 => {
+                let d = libm::exp(-dt / t_w);
+                d * self.value + 0.5 * dt * (d * self.last + y)
+            }
+            _ => self.peek(dt, y),
+        }
     }
 
     pub(crate) fn commit(&mut self, value: f64, y: f64) {

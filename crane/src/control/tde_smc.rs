@@ -23,6 +23,17 @@
 //! The reference is eq. (23) ([`crate::trajectory`]), with `∫θ` integrated by the
 //! trapezoidal rule over the samples.
 //!
+//! For a rig (all off by default, then the law is exactly the paper's):
+//!
+//! ```text
+//! sw(s) = sgn(s)  |  sat(s/φ) = clamp(s/φ, −1, 1)  |  tanh(s/φ)      in place of sgn(s) in (18)
+//! Ñ_f,k = Ñ_f,k−1 + h_k/(τ_N + h_k) (Ñ_k − Ñ_f,k−1)                 in place of Ñ (τ_N > 0)
+//! ```
+//!
+//! The boundary layer `φ` ends the force's sign alternation at rest (the switching term
+//! fed back through the estimate); the first-order filter on `Ñ`, the standard remedy
+//! of time-delay control, keeps measurement noise out of the estimate.
+//!
 //! Lemma 1 (printed `1 Λ M a c t < 1`) reads `|1 − Λ/M_act| < 1`, i.e.
 //! `0 < Λ < 2 M_act`: the sampled estimation error obeys
 //! `ε_(k+1) ≈ (1 − Λ/M_act) ε_k`. (SPEC §2 writes the inverse, `Λ > M_act/2`; the scan in
@@ -45,6 +56,29 @@ pub enum ForceSource {
     OwnOutput,
 }
 
+/// The switching function of (18).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Switching {
+    /// `sgn(s)`, the paper's (default).
+    #[default]
+    Sign,
+    /// `sat(s/φ)`.
+    Saturation,
+    /// `tanh(s/φ)`.
+    Tanh,
+}
+
+impl Switching {
+    /// `sw(s)` with boundary layer `phi` (unused by [`Switching::Sign`]).
+    pub fn of(self, s: f64, phi: f64) -> f64 {
+        match self {
+            Switching::Sign => sgn(s),
+            Switching::Saturation => (s / phi).clamp(-1.0, 1.0),
+            Switching::Tanh => libm::tanh(s / phi),
+        }
+    }
+}
+
 /// Gains of eq. (18) and the trajectory of eq. (23).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TdeSmcParams {
@@ -60,6 +94,12 @@ pub struct TdeSmcParams {
     pub trajectory: TrajectoryParams,
     /// The force paired with the measured acceleration in (8).
     pub force_source: ForceSource,
+    /// The switching function.
+    pub switching: Switching,
+    /// Boundary-layer width `φ` of sat and tanh [m/s].
+    pub phi: f64,
+    /// Time constant `τ_N` of the filter on the estimate [s] (0: none).
+    pub tau_n: f64,
 }
 
 impl TdeSmcParams {
@@ -71,14 +111,19 @@ impl TdeSmcParams {
         k: 40.0,
         trajectory: TrajectoryParams::PAPER,
         force_source: ForceSource::Applied,
+        switching: Switching::Sign,
+        phi: 0.05,
+        tau_n: 0.0,
     };
 
-    /// Checks `Λ, k_x, k > 0`, `η ≥ 0` and the trajectory.
+    /// Checks `Λ, k_x, k, φ > 0`, `η, τ_N ≥ 0` and the trajectory.
     pub fn validate(&self) -> Result<(), Error> {
         positive("Lambda", self.lambda)?;
         positive("k_x", self.k_x)?;
         non_negative("eta", self.eta)?;
         positive("k", self.k)?;
+        positive("phi", self.phi)?;
+        non_negative("tau_N", self.tau_n)?;
         self.trajectory.validate()
     }
 }
@@ -90,6 +135,8 @@ struct Memory {
     v: f64,
     force: f64,
     theta_integral: Integral,
+    /// The filtered estimate `Ñ_f` (with `τ_N > 0`).
+    n_filtered: f64,
 }
 
 /// The TDE-SMC controller.
@@ -132,6 +179,9 @@ impl Controller for TdeSmc {
             eta,
             k,
             force_source,
+            switching,
+            phi,
+            tau_n,
             ..
         } = self.params;
         let mem = &self.memory;
@@ -145,7 +195,14 @@ impl Controller for TdeSmc {
             };
             force - lambda * x_dd
         });
-        let theta_integral = mem.theta_integral.peek(dt, y.theta);
+        let n_hat = match dt {
+            Some(dt) if tau_n > 0.0 => {
+                mem.n_filtered + dt / (tau_n + dt) * (n_hat - mem.n_filtered)
+            }
+            _ => n_hat,
+        };
+        let t_w = self.trajectory.params().theta_washout;
+        let theta_integral = mem.theta_integral.peek_washed_out(dt, y.theta, t_w);
         let r = self
             .trajectory
             .reference(t, theta_integral, y.theta, y.omega);
@@ -153,13 +210,15 @@ impl Controller for TdeSmc {
         let e = y.x - r.x;
         let e_dot = y.v - r.v;
         let s = e_dot + k_x * e;
-        let force = finite_force(n_hat + lambda * (r.a - k_x * e_dot - eta * sgn(s) - k * s))?;
+        let sw = switching.of(s, phi);
+        let force = finite_force(n_hat + lambda * (r.a - k_x * e_dot - eta * sw - k * s))?;
 
         let mem = &mut self.memory;
         mem.clock.tick(t);
         mem.v = y.v;
         mem.force = force;
         mem.theta_integral.commit(theta_integral, y.theta);
+        mem.n_filtered = n_hat;
         Ok(ControlOutput {
             force,
             x_ref: r.x,
@@ -174,16 +233,17 @@ impl Persist for TdeSmc {
     fn save(&self, out: &mut Vec<f64>) {
         let m = &self.memory;
         m.clock.save(out);
-        out.extend([m.v, m.force]);
+        out.extend([m.v, m.force, m.n_filtered]);
         m.theta_integral.save(out);
     }
 
     fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
         let mut m = self.memory;
         m.clock.restore(words)?;
-        let [v, force] = take(words, "TDE memory")?;
+        let [v, force, n_filtered] = take(words, "TDE memory")?;
         m.v = finite_input("v", v)?;
         m.force = finite_input("F", force)?;
+        m.n_filtered = finite_input("N_hat", n_filtered)?;
         m.theta_integral.restore(words)?;
         self.memory = m;
         Ok(())
@@ -205,6 +265,8 @@ mod tests {
         assert_eq!(name(TdeSmcParams { k_x: -1.0, ..p }), "k_x");
         assert_eq!(name(TdeSmcParams { eta: -0.5, ..p }), "eta");
         assert_eq!(name(TdeSmcParams { k: f64::NAN, ..p }), "k");
+        assert_eq!(name(TdeSmcParams { phi: 0.0, ..p }), "phi");
+        assert_eq!(name(TdeSmcParams { tau_n: -1e-3, ..p }), "tau_N");
         let mut q = p;
         q.trajectory.k_v = 0.0;
         assert_eq!(name(q), "k_v");
@@ -316,6 +378,69 @@ mod tests {
                 assert!(f.abs() > 2.0 && f.signum() == limit.signum(), "{f}");
             }
         }
+    }
+
+    #[test]
+    fn sat_and_tanh_tend_to_sgn_as_the_boundary_layer_shrinks() {
+        for s in [0.3, -0.02, 1e-4, -2.0] {
+            let err = |sw: Switching, phi: f64| (sw.of(s, phi) - sgn(s)).abs();
+            for sw in [Switching::Saturation, Switching::Tanh] {
+                let errors: Vec<f64> = [1.0, 0.1, 1e-2, 1e-3, 1e-8]
+                    .map(|phi| err(sw, phi))
+                    .to_vec();
+                assert!(
+                    errors.windows(2).all(|w| w[1] <= w[0]),
+                    "{sw:?} {s}: {errors:?}"
+                );
+                assert!(errors[4] < 1e-12, "{sw:?} {s}: {errors:?}");
+            }
+        }
+        // Inside the layer sat is linear and tanh smooth; sgn(0) = 0 for all three.
+        assert_eq!(Switching::Saturation.of(0.01, 0.04), 0.25);
+        assert!((Switching::Tanh.of(0.01, 0.04) - libm::tanh(0.25)).abs() < 1e-16);
+        for sw in [Switching::Sign, Switching::Saturation, Switching::Tanh] {
+            assert_eq!(sw.of(0.0, 0.05), 0.0);
+        }
+    }
+
+    /// The forces of 400 samples of the closed loop on the nominal crane.
+    fn forces(params: TdeSmcParams) -> Vec<f64> {
+        use crate::plant::{Plant, PlantConfig};
+        let mut plant = Plant::new(PlantConfig::default()).unwrap();
+        let mut c = TdeSmc::new(params).unwrap();
+        (0..400)
+            .map(|k| {
+                let f = c
+                    .sample(k as f64 * 1e-3, &(plant.outputs()).into())
+                    .unwrap()
+                    .force;
+                plant.step(f, 1e-3).unwrap();
+                f
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_filtered_estimate_tends_to_the_unfiltered_as_its_time_constant_shrinks() {
+        let p = TdeSmcParams {
+            trajectory: TrajectoryParams {
+                epsilon: 4.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        };
+        let raw = forces(p);
+        let gap = |tau_n| {
+            let f = forces(TdeSmcParams { tau_n, ..p });
+            f.iter()
+                .zip(&raw)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let gaps = [1e-2, 1e-3, 1e-4, 1e-6].map(gap);
+        assert!(gaps.windows(2).all(|w| w[1] < w[0]), "{gaps:?}");
+        assert!(gaps[3] < 1e-2 * gaps[0], "{gaps:?}");
+        assert_eq!(forces(TdeSmcParams { tau_n: 0.0, ..p }), raw);
     }
 
     #[test]
