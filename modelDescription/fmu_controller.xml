@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{255fd578-ab1d-da38-3323-1ecb9228a40d}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{e8be1ea6-dd07-77d5-b2ce-4afd9a56139a}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -37,6 +37,18 @@
       <BaseUnit rad="1" s="-1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
     </Unit>
+    <Unit name="m2/s5">
+      <BaseUnit m="2" s="-5"/>
+    </Unit>
+    <Unit name="rad2/s5">
+      <BaseUnit rad="2" s="-5"/>
+    </Unit>
+    <Unit name="m/s3">
+      <BaseUnit m="1" s="-3"/>
+    </Unit>
+    <Unit name="rad/s3">
+      <BaseUnit rad="1" s="-3"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Law" description="1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)">
@@ -50,6 +62,12 @@
     </SimpleType>
     <SimpleType name="LeiReading" description="1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)">
       <Integer min="1" max="2"/>
+    </SimpleType>
+    <SimpleType name="Estimator" description="1 = measured: v and omega from the inputs (velocity sensors; the paper&apos;s setting); 2 = kalman: Kalman filter on x and theta alone (v and omega inputs ignored); 3 = levant: Levant&apos;s robust exact differentiator on x and theta alone (v and omega inputs ignored)">
+      <Integer min="1" max="3"/>
+    </SimpleType>
+    <SimpleType name="Switching" description="1 = sign: sgn(s), eq. (18) as printed; 2 = sat: sat(s/phi): linear inside the boundary layer; 3 = tanh: tanh(s/phi)">
+      <Integer min="1" max="3"/>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -173,8 +191,41 @@
     <ScalarVariable name="s" valueReference="43" description="Sliding variable s (Wu: xi; Lei: its surface)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="N_hat" valueReference="44" description="Lumped-disturbance estimate (TDE; Lei: its integral term)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="N_hat" valueReference="44" description="Lumped-disturbance estimate (TDE, filtered if tau_N &gt; 0; Lei: its integral term)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="estimator" valueReference="50" description="Where v and omega come from (all laws): 1 = measured: v and omega from the inputs (velocity sensors; the paper&apos;s setting); 2 = kalman: Kalman filter on x and theta alone (v and omega inputs ignored); 3 = levant: Levant&apos;s robust exact differentiator on x and theta alone (v and omega inputs ignored)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="Estimator" min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="kf_q_x" valueReference="51" description="Kalman: jerk spectral density of the cart" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2/s5" min="1e-12" max="1000000000000.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kf_q_theta" valueReference="52" description="Kalman: angular jerk spectral density of the swing" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad2/s5" min="1e-12" max="1000000000000.0" start="50.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kf_sigma_x" valueReference="53" description="Kalman: standard deviation of the x measurement" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-9" max="1.0" start="0.0002"/>
+    </ScalarVariable>
+    <ScalarVariable name="kf_sigma_theta" valueReference="54" description="Kalman: standard deviation of the theta measurement" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="1e-9" max="1.0" start="0.00175"/>
+    </ScalarVariable>
+    <ScalarVariable name="levant_L_x" valueReference="55" description="Levant: bound of the cart&apos;s third derivative" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s3" min="1e-9" max="1000000000.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="levant_L_theta" valueReference="56" description="Levant: bound of the swing angle&apos;s third derivative" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="1e-9" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="switching" valueReference="57" description="TDE-SMC switching function in eq. (18): 1 = sign: sgn(s), eq. (18) as printed; 2 = sat: sat(s/phi): linear inside the boundary layer; 3 = tanh: tanh(s/phi)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="Switching" min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi" valueReference="58" description="TDE-SMC boundary-layer width of sat and tanh" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="1e-9" max="1000.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_N" valueReference="59" description="TDE-SMC: time constant of the low-pass filter on the estimate (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_washout" valueReference="60" description="Wash-out time constant of the anti-sway integral (0: the paper&apos;s pure integral)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

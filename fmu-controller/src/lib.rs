@@ -7,12 +7,16 @@
 //! TDE uses by default the plant's `F_applied`, which keeps the estimate right under
 //! Gauss–Seidel and Jacobi coupling alike (`force_source`). The baselines use their own
 //! nominal model `M_nom, m_nom, L_nom, g_nom`. An optional actuator limit
-//! `|F| ≤ F_max` (`limit_force`, off by default) applies to every law. Start values
+//! `|F| ≤ F_max` (`limit_force`, off by default) applies to every law. For a rig, also
+//! off by default: `estimator` (v and omega from x and theta alone, Kalman or Levant),
+//! and for the TDE-SMC `switching` with `phi`, a filter `tau_N` on the estimate and a
+//! wash-out `theta_washout` of the anti-sway integral (`crane::control`). Start values
 //! are the paper's.
 
 use crane::control::{
-    ControlOutput, Controller, ForceSource, Law, Lei, LeiParams, LeiReading, Limited, Measurement,
-    TdeSmc, TdeSmcParams, Wu, WuParams, WuReading,
+    ControlOutput, Controller, Estimator, EstimatorChoice, EstimatorParams, ForceSource, Law, Lei,
+    LeiParams, LeiReading, Limited, Measurement, Observed, Switching, TdeSmc, TdeSmcParams, Wu,
+    WuParams, WuReading,
 };
 use crane::persist::Persist;
 use crane::plant::CraneParams;
@@ -41,8 +45,9 @@ pub struct ControllerFmu {
     nominal: CraneParams,
     limit_force: bool,
     f_max: f64,
+    estimator: EstimatorParams,
     y: Measurement,
-    controller: Option<Limited>,
+    controller: Option<Observed>,
     out: ControlOutput,
 }
 
@@ -56,6 +61,7 @@ impl Default for ControllerFmu {
             nominal: CraneParams::NOMINAL,
             limit_force: false,
             f_max: 1000.0,
+            estimator: EstimatorParams::MEASURED,
             y: Measurement::default(),
             controller: None,
             out: ControlOutput::default(),
@@ -103,11 +109,31 @@ const LEI_READINGS: &[(&str, &str)] = &[
     ),
 ];
 
+const ESTIMATORS: &[(&str, &str)] = &[
+    (
+        "measured",
+        "v and omega from the inputs (velocity sensors; the paper's setting)",
+    ),
+    (
+        "kalman",
+        "Kalman filter on x and theta alone (v and omega inputs ignored)",
+    ),
+    (
+        "levant",
+        "Levant's robust exact differentiator on x and theta alone (v and omega inputs ignored)",
+    ),
+];
+const SWITCHINGS: &[(&str, &str)] = &[
+    ("sign", "sgn(s), eq. (18) as printed"),
+    ("sat", "sat(s/phi): linear inside the boundary layer"),
+    ("tanh", "tanh(s/phi)"),
+];
+
 const BIG: Option<f64> = Some(1e6);
 const TINY: Option<f64> = Some(1e-6);
 const ZERO: Option<f64> = Some(0.0);
 
-static VARIABLES: [Variable<ControllerFmu>; 39] = [
+static VARIABLES: [Variable<ControllerFmu>; 50] = [
     enum_parameter!(
         0,
         "law",
@@ -393,9 +419,112 @@ static VARIABLES: [Variable<ControllerFmu>; 39] = [
     real_output!(
         44,
         "N_hat",
-        "Lumped-disturbance estimate (TDE; Lei: its integral term)",
+        "Lumped-disturbance estimate (TDE, filtered if tau_N > 0; Lei: its integral term)",
         Some("N"),
         |m: &ControllerFmu| m.out.n_hat
+    ),
+    enum_parameter!(
+        50,
+        "estimator",
+        "Where v and omega come from (all laws)",
+        "Estimator",
+        ESTIMATORS,
+        [
+            EstimatorChoice::Measured,
+            EstimatorChoice::Kalman,
+            EstimatorChoice::Levant
+        ],
+        estimator.choice
+    ),
+    real_parameter!(
+        51,
+        "kf_q_x",
+        "Kalman: jerk spectral density of the cart",
+        Some("m2/s5"),
+        Some(1e-12),
+        Some(1e12),
+        estimator.q_x
+    ),
+    real_parameter!(
+        52,
+        "kf_q_theta",
+        "Kalman: angular jerk spectral density of the swing",
+        Some("rad2/s5"),
+        Some(1e-12),
+        Some(1e12),
+        estimator.q_theta
+    ),
+    real_parameter!(
+        53,
+        "kf_sigma_x",
+        "Kalman: standard deviation of the x measurement",
+        Some("m"),
+        Some(1e-9),
+        Some(1.0),
+        estimator.sigma_x
+    ),
+    real_parameter!(
+        54,
+        "kf_sigma_theta",
+        "Kalman: standard deviation of the theta measurement",
+        Some("rad"),
+        Some(1e-9),
+        Some(1.0),
+        estimator.sigma_theta
+    ),
+    real_parameter!(
+        55,
+        "levant_L_x",
+        "Levant: bound of the cart's third derivative",
+        Some("m/s3"),
+        Some(1e-9),
+        Some(1e9),
+        estimator.l_x
+    ),
+    real_parameter!(
+        56,
+        "levant_L_theta",
+        "Levant: bound of the swing angle's third derivative",
+        Some("rad/s3"),
+        Some(1e-9),
+        Some(1e9),
+        estimator.l_theta
+    ),
+    enum_parameter!(
+        57,
+        "switching",
+        "TDE-SMC switching function in eq. (18)",
+        "Switching",
+        SWITCHINGS,
+        [Switching::Sign, Switching::Saturation, Switching::Tanh],
+        tde.switching
+    ),
+    real_parameter!(
+        58,
+        "phi",
+        "TDE-SMC boundary-layer width of sat and tanh",
+        Some("m/s"),
+        Some(1e-9),
+        Some(1e3),
+        tde.phi
+    ),
+    real_parameter!(
+        59,
+        "tau_N",
+        "TDE-SMC: time constant of the low-pass filter on the estimate (0: none)",
+        Some("s"),
+        ZERO,
+        Some(10.0),
+        tde.tau_n
+    ),
+    real_parameter!(
+        60,
+        "theta_washout",
+        "Wash-out time constant of the anti-sway integral (0: the paper's pure integral)",
+        Some("s"),
+        ZERO,
+        Some(1e4),
+        tde.trajectory.theta_washout
     ),
 ];
 
@@ -429,10 +558,13 @@ impl Model for ControllerFmu {
             .map(Law::Lei),
         };
         let f_max = self.limit_force.then_some(self.f_max);
-        self.controller = Some(
-            law.and_then(|law| Limited::new(law, f_max))
-                .map_err(|e| e.to_string())?,
-        );
+        let observed = law.and_then(|law| {
+            Ok(Observed {
+                estimator: Estimator::new(self.estimator)?,
+                controller: Limited::new(law, f_max)?,
+            })
+        });
+        self.controller = Some(observed.map_err(|e| e.to_string())?);
         self.out = ControlOutput::default();
         Ok(())
     }
@@ -497,6 +629,7 @@ mod tests {
         fmu.initialize(0.0).unwrap();
         fmu.do_step(0.0, 1e-3).unwrap();
         let mut direct = Limited::new(direct, None).unwrap();
+        let _: &Observed = fmu.controller.as_ref().unwrap();
         (fmu.out.force, direct.sample(0.0, &fmu.y).unwrap().force)
     }
 

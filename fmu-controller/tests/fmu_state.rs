@@ -1,6 +1,6 @@
 //! FMU states mean what they say for every law and its memory (the TDE's previous
 //! sample with both force sources, the trajectory's anti-sway integral, Wu's ∫ sinθ,
-//! Lei's ∫ sgn s, the force limit): get/set and serialize/deserialize continue exactly
+//! Lei's ∫ sgn s, the force limit, the estimators, the filtered estimate): get/set and serialize/deserialize continue exactly
 //! as the uninterrupted instance, up to and past the stop time
 //! (`fmi2-export/tests/support/fmu_state.rs`).
 
@@ -25,7 +25,7 @@ fn moving(k: usize) -> Vec<(&'static str, f64)> {
 #[test]
 fn every_law_continues_exactly_after_get_set_and_serialize() {
     use Setting::{Boolean, Integer, Real};
-    let cases: [&[Setting]; 7] = [
+    let cases: [&[Setting]; 11] = [
         &[Integer("law", 1), Real("epsilon", 4.0)],
         &[Integer("law", 1), Integer("force_source", 2)],
         &[
@@ -37,6 +37,22 @@ fn every_law_continues_exactly_after_get_set_and_serialize() {
         &[Integer("law", 2), Integer("wu_reading", 2)],
         &[Integer("law", 3)],
         &[Integer("law", 3), Integer("lei_reading", 2)],
+        // Deployment options: the estimators' states, the filtered estimate, the
+        // washed-out integral.
+        &[
+            Integer("law", 1),
+            Integer("estimator", 2),
+            Integer("switching", 2),
+            Real("tau_N", 0.02),
+        ],
+        &[
+            Integer("law", 1),
+            Integer("estimator", 3),
+            Integer("switching", 3),
+            Real("theta_washout", 3.0),
+        ],
+        &[Integer("law", 2), Integer("estimator", 2)],
+        &[Integer("law", 3), Integer("estimator", 3)],
     ];
     for settings in cases {
         continues_exactly::<ControllerFmu>(settings, 300, moving);

@@ -76,6 +76,26 @@ const UNITS: &[Unit] = &[
         display: None,
     },
     Unit {
+        name: "m/s3",
+        base: &[("m", 1), ("s", -3)],
+        display: None,
+    },
+    Unit {
+        name: "rad/s3",
+        base: &[("rad", 1), ("s", -3)],
+        display: None,
+    },
+    Unit {
+        name: "m2/s5",
+        base: &[("m", 2), ("s", -5)],
+        display: None,
+    },
+    Unit {
+        name: "rad2/s5",
+        base: &[("rad", 2), ("s", -5)],
+        display: None,
+    },
+    Unit {
         name: "N/s",
         base: &[("kg", 1), ("m", 1), ("s", -3)],
         display: None,

@@ -38,7 +38,8 @@ def test_choices_are_integers_that_say_what_each_code_means(plant_fmu, controlle
     # read) give every code and its meaning.
     expected = {"disturbance": ["none", "paper"], "law": ["tde_smc", "wu", "lei"],
                 "force_source": ["applied", "own_output"], "wu_reading": ["literal", "product", "split"],
-                "lei_reading": ["gains_on_cart", "gains_on_chi"]}
+                "lei_reading": ["gains_on_cart", "gains_on_chi"],
+                "estimator": ["measured", "kalman", "levant"], "switching": ["sign", "sat", "tanh"]}
     seen = {}
     for fmu in (plant_fmu, controller_fmu):
         md = read_model_description(fmu)

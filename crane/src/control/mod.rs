@@ -364,6 +364,51 @@ mod tests {
     }
 
     #[test]
+    fn clocks_and_integrals_restore_what_they_saved_fresh_or_not() {
+        let round_trip = |clock: Clock| {
+            let mut words = Vec::new();
+            clock.save(&mut words);
+            let mut back = Clock { last: Some(99.0) };
+            back.restore(&mut words.iter()).unwrap();
+            back
+        };
+        assert_eq!(round_trip(Clock::default()), Clock::default());
+        let mut ticked = Clock::default();
+        ticked.tick(0.25);
+        assert_eq!(round_trip(ticked), ticked);
+        for bad in [[2.0, 0.0], [1.0, f64::NAN], [0.5, 1.0]] {
+            assert!(
+                Clock::default().restore(&mut bad.iter()).is_err(),
+                "{bad:?}"
+            );
+        }
+        let mut i = Integral::default();
+        i.commit(1.5, -0.25);
+        let mut words = Vec::new();
+        i.save(&mut words);
+        let mut back = Integral::default();
+        back.restore(&mut words.iter()).unwrap();
+        assert_eq!(back, i);
+    }
+
+    #[test]
+    fn the_washed_out_integral_decays_and_is_the_pure_one_without_washout() {
+        let mut i = Integral::default();
+        i.commit(2.0, 0.0);
+        assert_eq!(
+            i.peek_washed_out(Some(0.1), 1.0, 0.0),
+            i.peek(Some(0.1), 1.0)
+        );
+        // With y = 0 it decays as e^(−t/T) exactly.
+        let decayed = i.peek_washed_out(Some(0.5), 0.0, 2.0);
+        assert!(
+            (decayed - 2.0 * libm::exp(-0.25)).abs() < 1e-15,
+            "{decayed}"
+        );
+        assert_eq!(i.peek_washed_out(None, 3.0, 2.0), 0.0);
+    }
+
+    #[test]
     fn trapezoid_integrates_a_line_exactly_on_uneven_steps() {
         let mut clock = Clock::default();
         let mut i = Integral::default();
