@@ -13,10 +13,12 @@
 //! - [`runner`]: Gauss–Seidel and Jacobi closed loops;
 //! - [`paper`]: load cases, methods and the published tables;
 //! - [`reproduction`]: the study that writes `docs/reproduction.md`;
+//! - [`deployment`]: the study of the controllers on a rig (`docs/deployment.md`);
 //! - [`persist`]: the dynamic state as numbers, for an FMU's serialized state.
 #![forbid(unsafe_code)]
 
 pub mod control;
+pub mod deployment;
 mod error;
 pub mod metrics;
 pub mod paper;

@@ -690,6 +690,34 @@ mod tests {
     }
 
     #[test]
+    fn a_state_is_finite_only_if_every_component_is() {
+        let s = State {
+            x: 1.0,
+            v: -2.0,
+            theta: 0.1,
+            omega: 0.0,
+        };
+        assert!(s.is_finite());
+        for bad in [
+            State { x: f64::NAN, ..s },
+            State {
+                v: f64::INFINITY,
+                ..s
+            },
+            State {
+                theta: f64::NEG_INFINITY,
+                ..s
+            },
+            State {
+                omega: f64::NAN,
+                ..s
+            },
+        ] {
+            assert!(!bad.is_finite(), "{bad:?}");
+        }
+    }
+
+    #[test]
     fn the_rig_sensors_are_seeded_and_read_once_per_step() {
         use crate::rig::SensorParams;
         let run = |seed: u64| {

@@ -8,13 +8,15 @@
 //! ```
 //!
 //! Optionally (off by default) the anti-sway integral is washed out with a time
-//! constant `T_w`, so that it returns to 0 once the swing has died out and `x_r` ends at
-//! `P_d` (the pure integral keeps what it gathered: under friction the cart then stops
-//! short of the target):
+//! constant `T_w` once the transfer is over, so that `x_r` ends at `P_d` (the pure
+//! integral keeps what it gathered: under friction the cart then stops short of the
+//! target). During the transfer `I = ∫θ` exactly as printed, so the swing and the
+//! settling are the paper's; "over" means past the profile's midpoint (`a > b`) with the
+//! smooth speed below 1 % of `k_v` ([`Trajectory::washout_at`]):
 //!
 //! ```text
 //! İ = θ − I/T_w,   x_r = x_s + k_θ I,   ẋ_r = ẋ_s + k_θ (θ − I/T_w),
-//! ẍ_r = ẍ_s + k_θ (θ̇ − (θ − I/T_w)/T_w)                             (T_w = 0: I = ∫θ)
+//! ẍ_r = ẍ_s + k_θ (θ̇ − (θ − I/T_w)/T_w)                 (T_w = 0, or during the transfer: I = ∫θ)
 //! ```
 //!
 //! `ln cosh z = |z| + ln(1 + e^(−2|z|)) − ln 2` (with `|a| − |a − b| = ±b` taken
@@ -151,11 +153,27 @@ impl Trajectory {
         }
     }
 
-    /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`, or with a wash-out
-    /// `k_θ (I, İ, Ï)` (module docs); `theta_integral` is `∫θ` or `I`.
+    /// The wash-out time constant in force at `t`: `T_w` once the transfer is over
+    /// (module docs), else 0 (the pure integral).
+    pub fn washout_at(&self, t: f64) -> f64 {
+        let p = &self.params;
+        if p.theta_washout == 0.0 {
+            return 0.0;
+        }
+        let past_midpoint =
+            2.0 * p.k_a * t / p.k_v - p.epsilon > 2.0 * p.p_d * p.k_a / (p.k_v * p.k_v);
+        if past_midpoint && self.smooth(t).v.abs() <= 0.01 * p.k_v {
+            p.theta_washout
+        } else {
+            0.0
+        }
+    }
+
+    /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`, or with a wash-out in
+    /// force `k_θ (I, İ, Ï)` (module docs); `theta_integral` is `∫θ` or `I`.
     pub fn reference(&self, t: f64, theta_integral: f64, theta: f64, omega: f64) -> Reference {
         let s = self.smooth(t);
-        let (k, t_w) = (self.params.k_theta, self.params.theta_washout);
+        let (k, t_w) = (self.params.k_theta, self.washout_at(t));
         let (rate, accel) = if t_w > 0.0 {
             let rate = theta - theta_integral / t_w;
             (rate, omega - rate / t_w)
@@ -235,6 +253,44 @@ mod tests {
         assert!((r.x - s.x - 3.5 * 0.5).abs() < 1e-15);
         assert!((r.v - s.v - 3.5 * 0.1).abs() < 1e-15);
         assert!((r.a - s.a + 3.5 * 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_wash_out_starts_once_the_transfer_is_over() {
+        let tr = Trajectory::new(TrajectoryParams {
+            epsilon: 4.0,
+            theta_washout: 2.0,
+            ..TrajectoryParams::PAPER
+        })
+        .unwrap();
+        // Off at the start, at full speed and while braking; on from near rest, for good.
+        let mut first = None;
+        for k in 0..20_000 {
+            let t = k as f64 * 1e-3;
+            match (tr.washout_at(t), first) {
+                (0.0, None) => {}
+                (0.0, Some(on)) => panic!("off again at {t} after {on}"),
+                (t_w, _) => {
+                    assert_eq!(t_w, 2.0);
+                    first.get_or_insert(t);
+                }
+            }
+        }
+        let on = first.expect("the wash-out never starts");
+        // At t = 0 the reference is at rest too, but before the midpoint: still off.
+        assert!(tr.smooth(0.0).v.abs() <= 0.012 && tr.washout_at(0.0) == 0.0);
+        assert!(
+            tr.smooth(on).v.abs() <= 0.012 && (3.0 - tr.smooth(on).x) < 0.05,
+            "{on}"
+        );
+        assert_eq!(
+            paper(4.0).washout_at(on),
+            0.0,
+            "T_w = 0 is the pure integral"
+        );
+        // With the wash-out in force, the reference's rate is θ − I/T_w.
+        let r = tr.reference(on, 0.5, 0.1, -0.2);
+        assert!((r.v - tr.smooth(on).v - 3.5 * (0.1 - 0.5 / 2.0)).abs() < 1e-15);
     }
 
     #[test]

@@ -201,7 +201,7 @@ impl Controller for TdeSmc {
             }
             _ => n_hat,
         };
-        let t_w = self.trajectory.params().theta_washout;
+        let t_w = self.trajectory.washout_at(t);
         let theta_integral = mem.theta_integral.peek_washed_out(dt, y.theta, t_w);
         let r = self
             .trajectory

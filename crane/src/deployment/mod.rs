@@ -1,0 +1,389 @@
+//! The deployment study: the controllers on a rig rather than in an ideal model. Four
+//! scenarios (`R0` ideal as the paper, `R1` position-only sensing with quantised noisy
+//! sensors, `R2` as R1 behind a lagging, saturating drive, `R3` as R2 sampled at 10 ms)
+//! over the load map `m ∈ {1 … 40} kg × L ∈ {0.5 … 3} m` with the paper's friction and
+//! drag, for three controllers: the paper's law (ϵ = 4), the deployable set
+//! ([`deployable`], shipped as `modelDescription/deployable.ssv`) and Wu et al.
+//!
+//! A rig without velocity sensors gives a law that needs `ẋ`, `θ̇` the backward
+//! differences of the measured positions; a law with an estimator ignores them. The
+//! drive reports the force it applied (`F_applied`).
+
+use crate::control::{
+    ControlOutput, Controller, Estimator, EstimatorChoice, EstimatorParams, Law, Limited,
+    Measurement, Observed, Switching, TdeSmc, TdeSmcParams, Wu, WuParams,
+};
+use crate::error::Error;
+use crate::plant::{DisturbanceModel, Plant, PlantConfig, State};
+use crate::rig::{DriveParams, SensorParams};
+use crate::trajectory::TrajectoryParams;
+
+mod report;
+pub use report::report;
+
+/// One rig.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scenario {
+    /// `R0` … `R3`.
+    pub name: &'static str,
+    /// What the sensors read.
+    pub sensors: SensorParams,
+    /// Only the positions are measured.
+    pub position_only: bool,
+    /// The drive.
+    pub drive: DriveParams,
+    /// Communication step [s].
+    pub h: f64,
+}
+
+/// The rig's sensors (R1–R3).
+pub const RIG_SENSORS: SensorParams = SensorParams {
+    x_resolution: 1e-4,
+    theta_resolution: 0.05 * std::f64::consts::PI / 180.0,
+    x_noise: 2e-4,
+    theta_noise: 0.1 * std::f64::consts::PI / 180.0,
+    seed: 2026,
+};
+
+/// The rig's drive (R2, R3).
+pub const RIG_DRIVE: DriveParams = DriveParams {
+    tau: 5e-3,
+    force_max: 200.0,
+    rate_max: 0.0,
+};
+
+/// The four scenarios of the issue.
+pub const SCENARIOS: [Scenario; 4] = [
+    Scenario {
+        name: "R0",
+        sensors: SensorParams::IDEAL,
+        position_only: false,
+        drive: DriveParams::IDEAL,
+        h: 1e-3,
+    },
+    Scenario {
+        name: "R1",
+        sensors: RIG_SENSORS,
+        position_only: true,
+        drive: DriveParams::IDEAL,
+        h: 1e-3,
+    },
+    Scenario {
+        name: "R2",
+        sensors: RIG_SENSORS,
+        position_only: true,
+        drive: RIG_DRIVE,
+        h: 1e-3,
+    },
+    Scenario {
+        name: "R3",
+        sensors: RIG_SENSORS,
+        position_only: true,
+        drive: RIG_DRIVE,
+        h: 1e-2,
+    },
+];
+
+/// Payload masses of the load map [kg].
+pub const MASSES: [f64; 8] = [1.0, 2.0, 5.0, 8.0, 14.0, 20.0, 30.0, 40.0];
+/// Cable lengths of the load map [m].
+pub const LENGTHS: [f64; 6] = [0.5, 0.8, 1.2, 1.8, 2.5, 3.0];
+/// Length of a run [s].
+pub const SECONDS: f64 = 20.0;
+/// Target [m].
+const P_D: f64 = 3.0;
+
+/// The three controllers of the study.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Candidate {
+    /// The paper's TDE-SMC with ϵ = 4.
+    Paper,
+    /// The deployable set ([`deployable`]).
+    Deployable,
+    /// Wu et al. (nominal model).
+    Wu,
+}
+
+impl Candidate {
+    /// All three.
+    pub const ALL: [Candidate; 3] = [Candidate::Paper, Candidate::Deployable, Candidate::Wu];
+
+    /// Name in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Candidate::Paper => "paper (ϵ = 4)",
+            Candidate::Deployable => "deployable",
+            Candidate::Wu => "Wu et al.",
+        }
+    }
+
+    /// A fresh controller.
+    pub fn controller(self) -> Result<Observed, Error> {
+        let (law, estimator) = match self {
+            Candidate::Paper => (
+                Law::TdeSmc(TdeSmc::new(TdeSmcParams {
+                    trajectory: TrajectoryParams {
+                        epsilon: TrajectoryParams::EPSILON_REPRODUCED,
+                        ..TrajectoryParams::PAPER
+                    },
+                    ..TdeSmcParams::PAPER
+                })?),
+                EstimatorParams::MEASURED,
+            ),
+            Candidate::Deployable => {
+                let (tde, estimator) = deployable();
+                (Law::TdeSmc(TdeSmc::new(tde)?), estimator)
+            }
+            Candidate::Wu => (
+                Law::Wu(Wu::new(WuParams::PAPER)?),
+                EstimatorParams::MEASURED,
+            ),
+        };
+        Ok(Observed {
+            estimator: Estimator::new(estimator)?,
+            controller: Limited::new(law, None)?,
+        })
+    }
+}
+
+/// The deployable set: the TDE-SMC gains and trajectory with the rig options, and its
+/// estimator. `modelDescription/deployable.ssv` holds the same values (a test keeps
+/// them equal); `docs/deployment.md` measures it.
+pub fn deployable() -> (TdeSmcParams, EstimatorParams) {
+    let tde = TdeSmcParams {
+        lambda: 5.0,
+        k: 10.0,
+        switching: Switching::Saturation,
+        phi: 0.05,
+        tau_n: 0.03,
+        trajectory: TrajectoryParams {
+            epsilon: TrajectoryParams::EPSILON_REPRODUCED,
+            theta_washout: 2.0,
+            ..TrajectoryParams::PAPER
+        },
+        ..TdeSmcParams::PAPER
+    };
+    let estimator = EstimatorParams {
+        choice: EstimatorChoice::Kalman,
+        q_x: 100.0,
+        q_theta: 1000.0,
+        ..EstimatorParams::MEASURED
+    };
+    (tde, estimator)
+}
+
+/// What one run of the study reports.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunMetrics {
+    /// The loop failed or left the plausible (|F| > 20 kN, |θ| > 90°).
+    pub diverged: bool,
+    /// Settling time on a 5 % band [s].
+    pub settling_time: Option<f64>,
+    /// Largest swing [°].
+    pub theta_max_deg: f64,
+    /// Largest swing from 1 s after `t_s` on [°].
+    pub sway_after_deg: Option<f64>,
+    /// `|x(t_end) − P_d|` [m].
+    pub final_error: f64,
+    /// RMS of the force over the last 5 s [N].
+    pub rest_rms: f64,
+    /// Peak-to-peak of the force over the last 5 s [N].
+    pub rest_pp: f64,
+}
+
+/// One sample of a run: `(t, x, θ, F)` (the plant's true state; `F` NaN at the end).
+pub type Sample = (f64, f64, f64, f64);
+
+/// One 20 s run of `controller` on `scenario` with payload `m` and cable `l`.
+pub fn run(scenario: &Scenario, m: f64, l: f64, controller: Observed) -> RunMetrics {
+    let (samples, diverged) = simulate(scenario, m, l, controller);
+    metrics(&samples, diverged)
+}
+
+/// The samples of one run, and whether it diverged (then they stop there).
+pub fn simulate(
+    scenario: &Scenario,
+    m: f64,
+    l: f64,
+    mut controller: Observed,
+) -> (Vec<Sample>, bool) {
+    let mut config = PlantConfig {
+        disturbance: DisturbanceModel::Paper,
+        sensors: scenario.sensors,
+        drive: scenario.drive,
+        initial: State::default(),
+        ..PlantConfig::default()
+    };
+    config.params.payload_mass = m;
+    config.params.cable_length = l;
+    let h = scenario.h;
+    let steps = (SECONDS / h).round() as usize;
+    let mut samples: Vec<Sample> = Vec::with_capacity(steps + 1);
+    let outcome = (|| -> Result<(), Error> {
+        let mut plant = Plant::new(config)?;
+        let mut previous: Option<(f64, f64)> = None;
+        for k in 0..steps {
+            let t = k as f64 * h;
+            let y = *plant.outputs();
+            let mut seen = Measurement::from(&y);
+            if scenario.position_only {
+                // Backward differences of the readings, for a law that needs velocities.
+                let (x0, th0) = previous.unwrap_or((y.x_meas, y.theta_meas));
+                seen.v = (y.x_meas - x0) / h;
+                seen.omega = (y.theta_meas - th0) / h;
+                previous = Some((y.x_meas, y.theta_meas));
+            }
+            let ControlOutput { force, .. } = controller.sample(t, &seen)?;
+            samples.push((t, y.state.x, y.state.theta, force));
+            if force.abs() > 2e4 || y.state.theta.abs() > std::f64::consts::FRAC_PI_2 {
+                return Err(Error::Diverged {
+                    what: "closed loop",
+                });
+            }
+            plant.step(force, h)?;
+        }
+        let y = plant.outputs();
+        samples.push((steps as f64 * h, y.state.x, y.state.theta, f64::NAN));
+        Ok(())
+    })();
+    (samples, outcome.is_err())
+}
+
+fn metrics(samples: &[Sample], diverged: bool) -> RunMetrics {
+    let band = 0.05 * P_D;
+    let last_outside = samples.iter().rposition(|s| (s.1 - P_D).abs() > band);
+    let settling_time = match last_outside {
+        None => samples.first().map(|s| s.0),
+        Some(i) => samples.get(i + 1).map(|s| s.0),
+    };
+    let theta_max_deg = samples
+        .iter()
+        .fold(0.0_f64, |a, s| a.max(s.2.abs()))
+        .to_degrees();
+    let sway_after_deg = settling_time.map(|t_s| {
+        samples
+            .iter()
+            .filter(|s| s.0 >= t_s + 1.0)
+            .fold(0.0_f64, |a, s| a.max(s.2.abs()))
+            .to_degrees()
+    });
+    let end = samples.last().map_or(f64::NAN, |s| s.0);
+    let rest: Vec<f64> = samples
+        .iter()
+        .filter(|s| s.0 >= end - 5.0 && s.3.is_finite())
+        .map(|s| s.3)
+        .collect();
+    let n = rest.len().max(1) as f64;
+    let rest_rms = libm::sqrt(rest.iter().map(|f| f * f).sum::<f64>() / n);
+    let (lo, hi) = rest
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &f| {
+            (lo.min(f), hi.max(f))
+        });
+    RunMetrics {
+        diverged,
+        settling_time: if diverged { None } else { settling_time },
+        theta_max_deg,
+        sway_after_deg,
+        final_error: samples.last().map_or(f64::NAN, |s| (s.1 - P_D).abs()),
+        rest_rms,
+        rest_pp: if rest.is_empty() { f64::NAN } else { hi - lo },
+    }
+}
+
+/// One point of the study: scenario, controller, load, metrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// Index into [`SCENARIOS`].
+    pub scenario: usize,
+    /// The controller.
+    pub candidate: Candidate,
+    /// Payload [kg].
+    pub m: f64,
+    /// Cable length [m].
+    pub l: f64,
+    /// What the run measured.
+    pub metrics: RunMetrics,
+}
+
+/// One point of the map.
+fn point(scenario: usize, candidate: Candidate, m: f64, l: f64) -> Point {
+    let controller = candidate.controller().expect("the study's gains are valid");
+    Point {
+        scenario,
+        candidate,
+        m,
+        l,
+        metrics: run(&SCENARIOS[scenario], m, l, controller),
+    }
+}
+
+/// Every point of the study: the 4 scenarios × 3 controllers × 48 loads, one thread
+/// per scenario.
+pub fn map() -> Vec<Point> {
+    let per_scenario: Vec<Vec<Point>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..SCENARIOS.len())
+            .map(|scenario| {
+                scope.spawn(move || {
+                    let mut points = Vec::new();
+                    for candidate in Candidate::ALL {
+                        for &m in &MASSES {
+                            for &l in &LENGTHS {
+                                points.push(point(scenario, candidate, m, l));
+                            }
+                        }
+                    }
+                    points
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a study thread"))
+            .collect()
+    });
+    per_scenario.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Where the study is committed.
+    fn committed_map() -> String {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/deployment/map.csv");
+        std::fs::read_to_string(path).expect("docs/deployment/map.csv")
+    }
+
+    #[test]
+    fn the_committed_map_holds_what_the_study_measures_now() {
+        // The whole study takes a minute in release; a sample of its points, recomputed
+        // here, must be in the committed CSV to the last digit (else: run the study).
+        let committed = committed_map();
+        let lines: Vec<&str> = committed.lines().collect();
+        assert_eq!(
+            lines.len(),
+            1 + SCENARIOS.len() * 3 * MASSES.len() * LENGTHS.len()
+        );
+        for scenario in 0..SCENARIOS.len() {
+            for candidate in Candidate::ALL {
+                for (m, l) in [(8.0, 1.2), (1.0, 3.0)] {
+                    let row = report::csv_row(&point(scenario, candidate, m, l));
+                    assert!(
+                        lines.contains(&row.as_str()),
+                        "docs/deployment/map.csv is stale (run `cargo run --release -p crane \
+                         --bin deployment`): {row}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_deployable_set_is_valid_and_off_the_paper_defaults() {
+        let (tde, estimator) = deployable();
+        assert!(TdeSmc::new(tde).is_ok() && Estimator::new(estimator).is_ok());
+        assert_ne!(tde, TdeSmcParams::PAPER);
+        assert_eq!(estimator.choice, EstimatorChoice::Kalman);
+    }
+}
