@@ -2,7 +2,7 @@
 # Builds both FMUs (profile `ship`: release with fat LTO) as portable Linux libraries and
 # packs them: target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu
 # (modelDescription.xml, binaries/linux64/<id>.so, documentation/index.html), and the
-# closed loop target/fmu/crane.ssp. Packing twice gives byte-identical files. Also packs
+# closed loop target/fmu/crane.ssp (with the variant Deployable.ssd). Packing twice gives byte-identical files. Also packs
 # the test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
 #
 # Portable: cargo-zigbuild links against glibc 2.17 (target x86_64-unknown-linux-gnu.2.17;
@@ -44,8 +44,12 @@ for id in "${ids[@]}"; do
   echo "packed $dir/${id}.fmu"
 done
 if [ "$flavour" = portable ]; then
-  # The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master).
-  cargo run --quiet --release -p model-description --bin pack_ssp -- \
-    modelDescription/SystemStructure.ssd target/fmu/crane.ssp target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu
+  # The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master): the paper's
+  # loop SystemStructure.ssd and the variant Deployable.ssd, which binds the deployable
+  # controller and the deployment study's rig (the .ssv parameter sets, under resources/).
+  cargo run --quiet --release -p model-description --bin pack_ssp -- target/fmu/crane.ssp \
+    modelDescription/SystemStructure.ssd modelDescription/Deployable.ssd \
+    target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu \
+    modelDescription/deployable.ssv modelDescription/rig.ssv
   echo "packed target/fmu/crane.ssp"
 fi

@@ -20,7 +20,7 @@ pub mod table;
 #[cfg(test)]
 mod test_model;
 
-use table::{ModelInfo, Variable};
+use table::{ModelInfo, ParameterSet, Variable};
 
 /// What a model crate provides.
 pub trait Model: Clone + Default + Send + 'static {
@@ -29,6 +29,9 @@ pub trait Model: Clone + Default + Send + 'static {
 
     /// The variable table, in the order of `modelDescription.xml`.
     fn variables() -> &'static [Variable<Self>];
+
+    /// The parameter sets the model's crate ships beside the FMU (SSP `.ssv` files).
+    const PARAMETER_SETS: &'static [ParameterSet<Self>] = &[];
 
     /// Leaves initialisation mode at `start_time` [s]: checks the parameters together
     /// and builds the simulation objects. The error names the parameter, its value and

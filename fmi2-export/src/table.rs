@@ -106,6 +106,18 @@ pub enum Value {
     Boolean(bool),
 }
 
+/// A named set of parameter values a model's crate ships (rendered as an SSP `.ssv`
+/// parameter set by the host-side tooling).
+#[derive(Debug)]
+pub struct ParameterSet<M> {
+    /// Name (the file is `modelDescription/<name>.ssv`).
+    pub name: &'static str,
+    /// What the set is for.
+    pub description: &'static str,
+    /// The model the set makes of a fresh instance.
+    pub values: fn() -> M,
+}
+
 /// One row of the table.
 #[derive(Debug)]
 pub struct Variable<M> {

@@ -20,7 +20,9 @@ use crane::control::{
 };
 use crane::persist::Persist;
 use crane::plant::CraneParams;
-use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
+use fmi2_export::table::{
+    Causality, Initial, ModelInfo, ParameterSet, Type, Value, Variability, Variable,
+};
 use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// Which law computes the force.
@@ -65,6 +67,19 @@ impl Default for ControllerFmu {
             y: Measurement::default(),
             controller: None,
             out: ControlOutput::default(),
+        }
+    }
+}
+
+impl ControllerFmu {
+    /// The deployable set ([`crane::deployment::deployable`]) on a fresh instance: what
+    /// `modelDescription/deployable.ssv` sets (`docs/deployment.md` measures it).
+    pub fn deployable() -> Self {
+        let (tde, estimator) = crane::deployment::deployable();
+        Self {
+            tde,
+            estimator,
+            ..Self::default()
         }
     }
 }
@@ -540,6 +555,14 @@ impl Model for ControllerFmu {
         &VARIABLES
     }
 
+    const PARAMETER_SETS: &'static [ParameterSet<Self>] = &[ParameterSet {
+        name: "deployable",
+        description: "The deployable controller (docs/deployment.md): position-only sensing (Kalman), \
+         sat(s/phi) switching, a filtered time-delay estimate, retuned gains, and a reference \
+         that ends at P_d under friction",
+        values: Self::deployable,
+    }];
+
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         let p_d = self.tde.trajectory.p_d;
         let law = match self.law {
@@ -679,5 +702,63 @@ mod tests {
         };
         let (a, b) = first_force(&mut fmu, Law::Wu(paper));
         assert_ne!(a, b);
+    }
+
+    #[test]
+    fn the_deployable_instance_computes_what_the_study_measured() {
+        let mut fmu = ControllerFmu::deployable();
+        fmu.initialize(0.0).unwrap();
+        let mut study = crane::deployment::Candidate::Deployable
+            .controller()
+            .unwrap();
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            fmu.y = Measurement {
+                x: 0.5 * t.min(3.0),
+                v: 0.0,
+                theta: 0.02 * (t - 1.5).clamp(-1.0, 1.0),
+                omega: 0.0,
+                f_applied: fmu.out.force,
+            };
+            fmu.do_step(t, 1e-3).unwrap();
+            let direct = study.sample(t, &fmu.y).unwrap();
+            assert_eq!(fmu.out, direct, "t = {t}");
+        }
+        // And differs from the paper's default instance.
+        assert_ne!(fmu.tde, ControllerFmu::default().tde);
+    }
+
+    #[test]
+    fn with_an_estimator_a_nan_position_fails_the_step_and_the_velocities_are_ignored() {
+        let mut fmu = ControllerFmu::deployable();
+        fmu.initialize(0.0).unwrap();
+        fmu.do_step(0.0, 1e-3).unwrap();
+        let mut ignored = fmu.clone();
+        ignored.y.v = f64::NAN;
+        ignored.y.omega = f64::INFINITY;
+        ignored.do_step(1e-3, 1e-3).unwrap();
+        fmu.do_step(1e-3, 1e-3).unwrap();
+        assert_eq!(ignored.out, fmu.out, "v and omega are not read");
+        for (bad, message) in [
+            (
+                Measurement {
+                    x: f64::NAN,
+                    ..fmu.y
+                },
+                "x = NaN is not a finite number",
+            ),
+            (
+                Measurement {
+                    theta: f64::NEG_INFINITY,
+                    ..fmu.y
+                },
+                "theta = -inf is not a finite number",
+            ),
+        ] {
+            let mut f = fmu.clone();
+            f.y = bad;
+            let e = f.do_step(2e-3, 1e-3).unwrap_err();
+            assert!(e.contains(message), "{e}");
+        }
     }
 }

@@ -40,3 +40,48 @@ fn packing_twice_gives_the_bytes_of_the_shipped_fmu() {
         "target/fmu/fmu_controller.fmu is not what packing its library gives: run scripts/package.sh"
     );
 }
+
+#[test]
+fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
+    for set in <ControllerFmu as fmi2_export::Model>::PARAMETER_SETS {
+        let path = format!(
+            "{}/../modelDescription/{}.ssv",
+            env!("CARGO_MANIFEST_DIR"),
+            set.name
+        );
+        let committed = std::fs::read_to_string(&path).unwrap();
+        if let Err(e) = model_description::ssv::verify(&committed, set, "controller.") {
+            panic!(
+                "{e}: run cargo run -p fmu-controller --features pack --bin pack_controller -- --ssv {} {path}",
+                set.name
+            );
+        }
+    }
+}
+
+#[test]
+fn a_parameter_set_is_refused_with_the_name_of_the_bad_parameter() {
+    let set = |name: &str, value: &str| {
+        format!(
+            "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
+             version=\"1.0\" name=\"t\"><ssv:Parameters><ssv:Parameter name=\"{name}\">{value}\
+             </ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"
+        )
+    };
+    let refused = |name: &str, value: &str| {
+        let mut fmu = ControllerFmu::default();
+        model_description::ssv::apply(&set(name, value), "controller.", &mut fmu).unwrap_err()
+    };
+    let e = refused("controller.phi", "<ssv:Real value=\"-1\"/>");
+    assert!(e.contains("phi = -1 is out of range"), "{e}");
+    let e = refused("switching", "<ssv:Integer value=\"4\"/>");
+    assert!(e.contains("switching = 4") && e.contains("3 = tanh"), "{e}");
+    let e = refused("switching", "<ssv:Real value=\"2\"/>");
+    assert!(e.contains("not of the declared type"), "{e}");
+    let e = refused("F", "<ssv:Real value=\"2\"/>");
+    assert!(e.contains("F: not a settable parameter"), "{e}");
+    let e = refused("plant.m", "<ssv:Real value=\"2\"/>");
+    assert!(e.contains("plant.m: no such variable"), "{e}");
+    let e = refused("k", "<ssv:Real value=\"fast\"/>");
+    assert!(e.starts_with("k: \"fast\""), "{e}");
+}

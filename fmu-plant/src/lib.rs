@@ -16,7 +16,9 @@
 
 use crane::persist::Persist;
 use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
-use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
+use fmi2_export::table::{
+    Causality, Initial, ModelInfo, ParameterSet, Type, Value, Variability, Variable,
+};
 use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// The plant FMU's data: parameters, inputs and, after initialisation, the plant.
@@ -48,6 +50,18 @@ impl PlantFmu {
                 }
             }
         }
+    }
+}
+
+impl PlantFmu {
+    /// The rig of the deployment study's scenario R2 (`crane::deployment`): its sensors
+    /// and drive on a fresh instance, what `modelDescription/rig.ssv` sets.
+    pub fn rig() -> Self {
+        let rig = crane::deployment::SCENARIOS[2];
+        let mut fmu = Self::default();
+        fmu.config.sensors = rig.sensors;
+        fmu.config.drive = rig.drive;
+        fmu
     }
 }
 
@@ -319,6 +333,13 @@ impl Model for PlantFmu {
     fn variables() -> &'static [Variable<Self>] {
         &VARIABLES
     }
+
+    const PARAMETER_SETS: &'static [ParameterSet<Self>] = &[ParameterSet {
+        name: "rig",
+        description: "The rig of docs/deployment.md, scenario R2: x quantised to 0.1 mm with 0.2 mm \
+         noise, theta to 0.05 deg with 0.1 deg noise, a drive with a 5 ms lag and |F| <= 200 N",
+        values: Self::rig,
+    }];
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.plant = Some(Plant::new(self.config).map_err(|e| e.to_string())?);

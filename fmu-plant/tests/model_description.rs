@@ -40,3 +40,21 @@ fn packing_twice_gives_the_bytes_of_the_shipped_fmu() {
         "target/fmu/fmu_plant.fmu is not what packing its library gives: run scripts/package.sh"
     );
 }
+
+#[test]
+fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
+    for set in <fmu_plant::PlantFmu as fmi2_export::Model>::PARAMETER_SETS {
+        let path = format!(
+            "{}/../modelDescription/{}.ssv",
+            env!("CARGO_MANIFEST_DIR"),
+            set.name
+        );
+        let committed = std::fs::read_to_string(&path).unwrap();
+        if let Err(e) = model_description::ssv::verify(&committed, set, "plant.") {
+            panic!(
+                "{e}: run cargo run -p fmu-plant --features pack --bin pack_plant -- --ssv {} {path}",
+                set.name
+            );
+        }
+    }
+}

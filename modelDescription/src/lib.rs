@@ -17,6 +17,7 @@
 
 pub mod elf;
 pub mod sources;
+pub mod ssv;
 
 use fmi2_export::Model;
 use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
@@ -199,10 +200,10 @@ fn initial(i: Initial) -> &'static str {
     }
 }
 
-/// `modelDescription.xml` of model `M`.
-pub fn render<M: Model>() -> Result<String, String> {
-    let variables = M::variables();
-    fmi2_export::table::validate_table(variables)?;
+/// The definitions of the units `variables` use, each once, in order of first use.
+fn units_of<'a, M: 'a>(
+    variables: impl IntoIterator<Item = &'a Variable<M>>,
+) -> Result<Vec<&'static Unit>, String> {
     let mut units: Vec<&Unit> = Vec::new();
     for v in variables {
         if let Some(name) = unit_of(v) {
@@ -215,6 +216,14 @@ pub fn render<M: Model>() -> Result<String, String> {
             }
         }
     }
+    Ok(units)
+}
+
+/// `modelDescription.xml` of model `M`.
+pub fn render<M: Model>() -> Result<String, String> {
+    let variables = M::variables();
+    fmi2_export::table::validate_table(variables)?;
+    let units = units_of(variables)?;
     write_xml::<M>(&units).map_err(|e| format!("cannot write XML: {e}"))
 }
 
@@ -426,25 +435,39 @@ pub fn documentation<M: Model>() -> String {
 }
 
 /// The command line of the packing binaries (`src/bin/pack_*.rs` of each model crate,
-/// which pass their crate's directory): `<library.so> <out.fmu>` packs a library that
-/// meets the portable floor ([`elf`]); `--any-glibc <library.so> <out.fmu>` packs one
-/// linked against this host's glibc (the benchmarks' comparison build only);
-/// `--xml <out.xml>` writes the XML alone; `--check <file.fmu>` fails unless the `.fmu`
-/// was packed from the sources now in the workspace ([`sources`]).
+/// which pass their crate's directory): `<library.so> <out.fmu>`
+/// packs a library that meets the portable floor ([`elf`]); `--any-glibc <library.so>
+/// <out.fmu>` packs one linked against this host's glibc (the benchmarks' comparison
+/// build only); `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
+/// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--check <file.fmu>` fails unless the `.fmu` was packed from
+/// the sources now in the workspace ([`sources`]).
 pub fn cli<M: Model>(model_dir: &str) {
+    let sets = M::PARAMETER_SETS;
     let model_dir = Path::new(model_dir);
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.as_slice() {
         [flag, xml] if flag == "--xml" => render::<M>().and_then(|text| {
             std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
         }),
+        [flag, name, out] if flag == "--ssv" => sets
+            .iter()
+            .find(|set| set.name == name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = sets.iter().map(|set| set.name).collect();
+                format!("no parameter set {name:?}: the sets are {known:?}")
+            })
+            .and_then(|set| ssv::render(set.name, set.description, &(set.values)()))
+            .and_then(|text| {
+                std::fs::write(out, text).map_err(|e| format!("cannot write {out}: {e}"))
+            }),
         [flag, fmu] if flag == "--check" => sources::check_current(Path::new(fmu), model_dir),
         [flag, library, out] if flag == "--any-glibc" => {
             pack::<M>(Path::new(library), Path::new(out), model_dir, true)
         }
         [library, out] => pack::<M>(Path::new(library), Path::new(out), model_dir, false),
         _ => Err(
-            "usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml> | --check <file.fmu>"
+            "usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml> | \
+                  --ssv <name> <out.ssv> | --check <file.fmu>"
                 .into(),
         ),
     };
@@ -478,22 +501,31 @@ fn zip_bytes(entries: &[(&str, &[u8])]) -> Result<Vec<u8>, String> {
     Ok(zip.finish().map_err(|e| e.to_string())?.into_inner())
 }
 
-/// Packs the SSP `out`: `SystemStructure.ssd` and the FMUs under `resources/`.
-pub fn pack_ssp(ssd: &Path, fmus: &[&Path], out: &Path) -> Result<(), String> {
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
-    let ssd = read(ssd)?;
-    let fmus: Vec<(String, Vec<u8>)> = fmus
+/// Packs the SSP `out` from `files`: the system structures (`*.ssd`: the default
+/// `SystemStructure.ssd`, and variants of it) at the root, everything else (the FMUs,
+/// the parameter sets `*.ssv`) under `resources/`, each in the order given.
+pub fn pack_ssp(out: &Path, files: &[&Path]) -> Result<(), String> {
+    let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
+    for p in files {
+        let name = p
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| format!("bad file name {}", p.display()))?;
+        let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+        let entry = if name.ends_with(".ssd") {
+            name.to_string()
+        } else {
+            format!("resources/{name}")
+        };
+        entries.push((entry, bytes));
+    }
+    if !entries.iter().any(|(n, _)| n == "SystemStructure.ssd") {
+        return Err("an SSP needs SystemStructure.ssd".into());
+    }
+    let entries: Vec<(&str, &[u8])> = entries
         .iter()
-        .map(|p| {
-            let name = p
-                .file_name()
-                .and_then(|n| n.to_str())
-                .ok_or("bad FMU file name")?;
-            Ok((format!("resources/{name}"), read(p)?))
-        })
-        .collect::<Result<_, String>>()?;
-    let mut entries: Vec<(&str, &[u8])> = vec![("SystemStructure.ssd", &ssd)];
-    entries.extend(fmus.iter().map(|(n, b)| (n.as_str(), b.as_slice())));
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
     write_file(out, &zip_bytes(&entries)?)
 }
 

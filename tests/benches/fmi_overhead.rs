@@ -1,6 +1,7 @@
 //! The cost of one `fmi2DoStep` through the C ABI of the packaged FMUs (loaded with the
 //! `fmi` importer) against the same step called directly in Rust, side by side in one
-//! run: the controller (TDE-SMC, ϵ = 4) and the plant (1 ms, 10 RK4 sub-steps). Group
+//! run: the controller (TDE-SMC, ϵ = 4; and with the deployable set of
+//! `modelDescription/deployable.ssv`: Kalman filter, sat switching, filtered estimate) and the plant (1 ms, 10 RK4 sub-steps). Group
 //! `exchange`: the four `fmi2GetReal`/`fmi2SetReal` calls of one Gauss–Seidel step of
 //! the native master (plant outputs, controller inputs, controller `F`, plant `F`).
 //!
@@ -12,6 +13,7 @@ use crane::plant::Plant;
 use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
+use model_description::ssv::Value;
 use std::hint::black_box;
 
 const H: f64 = 1e-3;
@@ -44,6 +46,37 @@ fn overhead(c: &mut Criterion) {
     group.bench_function("controller via FMI", |b| {
         b.iter(|| {
             controller.do_step(k as f64 * H, H, true).unwrap();
+            k += 1;
+        })
+    });
+    // The deployable set (modelDescription/deployable.ssv), set by name as a master would.
+    let mut deployable = controller_fmu
+        .instantiate_cs("bench-deployable", false, false)
+        .unwrap();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/deployable.ssv"
+    );
+    let set = std::fs::read_to_string(path).unwrap();
+    for (name, value) in model_description::ssv::parameters(&set).unwrap() {
+        let vr = [vr(&controller_fmu, &name)];
+        match value {
+            Value::Real(x) => deployable.set_real(&vr, &[x]),
+            Value::Integer(i) => deployable.set_integer(&vr, &[i]),
+            Value::Boolean(b) => deployable.set_boolean(&vr, &[i32::from(b)]),
+        }
+        .unwrap();
+    }
+    deployable.setup_experiment(None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut deployable).unwrap();
+    Common::exit_initialization_mode(&mut deployable).unwrap();
+    deployable
+        .set_real(&inputs, &[y.x, y.v, y.theta, y.omega, y.f_applied])
+        .unwrap();
+    let mut k = 0u64;
+    group.bench_function("controller deployable via FMI", |b| {
+        b.iter(|| {
+            deployable.do_step(k as f64 * H, H, true).unwrap();
             k += 1;
         })
     });

@@ -4,6 +4,9 @@ At each communication point t_k = k·h: read the plant's outputs, hand them to t
 controller, step the controller (it samples them and computes F_k), hand F_k to the
 plant and step the plant over [t_k, t_k + h]. That is the coupling of the Rust
 reference runner's `Coupling::GaussSeidel`. Load cases change only plant parameters.
+The controller reads the plant's sensors `x_meas`, `theta_meas` (exact unless the
+plant's sensor parameters are set, as the runner's measurement is); the results record
+the plant's true state.
 """
 
 from dataclasses import dataclass
@@ -35,6 +38,8 @@ METHODS = {
     "lei": {"law": 3},
 }
 SIGNALS = ["x", "v", "theta", "omega", "F_applied"]
+# Plant output -> controller input.
+COUPLING = [("x_meas", "x"), ("v", "v"), ("theta_meas", "theta"), ("omega", "omega"), ("F_applied", "F_applied")]
 
 
 @dataclass
@@ -76,25 +81,31 @@ class Slave:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def run_gauss_seidel(case, method, steps=STEPS, h=H):
-    """Runs `case` with `method`; returns a structured array with one row per t_k,
-    k = 0 … steps (the controller's F and x_ref at t_steps are NaN: never computed)."""
+def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=()):
+    """Runs `case` with `method` (a key of METHODS, or None: the controller's defaults),
+    then `extra` (instance, name, value) on top; returns a structured array with one row
+    per t_k, k = 0 … steps (the controller's F and x_ref at t_steps are NaN: never
+    computed)."""
     plant = Slave.load("fmu_plant", "plant")
     controller = Slave.load("fmu_controller", "controller")
+    slaves = {"plant": plant, "controller": controller}
     try:
         plant.set_parameters(CASES[case])
-        controller.set_parameters(METHODS[method])
+        controller.set_parameters(METHODS[method] if method else {})
+        for instance, name, value in extra:
+            slaves[instance].set_parameters({name: value})
         for s in (plant, controller):
             s.fmu.setupExperiment(startTime=0.0, stopTime=steps * h)
             s.fmu.enterInitializationMode()
             s.fmu.exitInitializationMode()
-        y_out, u_in = plant.vr(SIGNALS), controller.vr(SIGNALS)
+        y_out = plant.vr(SIGNALS)
+        coupled_out, u_in = plant.vr([o for o, _ in COUPLING]), controller.vr([i for _, i in COUPLING])
         force_out, force_in = controller.vr(["F", "x_ref"]), plant.vr(["F"])
         rows = np.full((steps + 1, 8), np.nan)
         for k in range(steps):
             t = k * h
             y = plant.fmu.getReal(y_out)
-            controller.fmu.setReal(u_in, y)
+            controller.fmu.setReal(u_in, plant.fmu.getReal(coupled_out))
             controller.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             force, x_ref = controller.fmu.getReal(force_out)
             plant.fmu.setReal(force_in, [force])

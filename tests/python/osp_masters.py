@@ -18,46 +18,67 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description
 
-from crane_master import CASES, H, METHODS, SIGNALS, STEPS
+from crane_master import CASES, COUPLING, H, METHODS, SIGNALS, STEPS
 
 FMU_DIR = Path(__file__).resolve().parents[2] / "target" / "fmu"
 PLANT, CONTROLLER = FMU_DIR / "fmu_plant.fmu", FMU_DIR / "fmu_controller.fmu"
-COUPLING = [(name, name) for name in SIGNALS]  # plant output -> controller input
 
 
 def variables(path):
     return {v.name: v for v in read_model_description(str(path)).modelVariables}
 
 
-def parameters(case, method):
-    """(instance, name, value) of a run: the load case on the plant, the method on the controller."""
-    return [("plant", k, v) for k, v in CASES[case].items()] + [
-        ("controller", k, v) for k, v in METHODS[method].items()
-    ]
+def parameters(case, method, extra=()):
+    """(instance, name, value) of a run: the load case on the plant, the method (a key of
+    METHODS, or None: the controller's defaults) on the controller, then `extra`."""
+    return (
+        [("plant", k, v) for k, v in CASES[case].items()]
+        + [("controller", k, v) for k, v in (METHODS[method] if method else {}).items()]
+        + list(extra)
+    )
 
 
-def run_libcosim(case, method, steps=STEPS, h=H):
-    from libcosimpy.CosimEnums import CosimVariableType
+def run_libcosim(case, method, steps=STEPS, h=H, extra=()):
     from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
-    log_output_level(CosimLogLevel.WARNING)
-    ns = round(h * 1e9)
-    execution = CosimExecution.from_step_size(step_size=ns)  # nanoseconds
-    slaves = {
-        "plant": (execution.add_local_slave(CosimLocalSlave(fmu_path=str(PLANT), instance_name="plant")), variables(PLANT)),
-        "controller": (
-            execution.add_local_slave(CosimLocalSlave(fmu_path=str(CONTROLLER), instance_name="controller")),
-            variables(CONTROLLER),
-        ),
-    }
-    (p, pv), (c, cv) = slaves["plant"], slaves["controller"]
+    execution = CosimExecution.from_step_size(step_size=libcosim_ns(h))  # nanoseconds
+    p = execution.add_local_slave(CosimLocalSlave(fmu_path=str(PLANT), instance_name="plant"))
+    c = execution.add_local_slave(CosimLocalSlave(fmu_path=str(CONTROLLER), instance_name="controller"))
+    pv, cv = variables(PLANT), variables(CONTROLLER)
     for out, inp in COUPLING:
         assert execution.connect_real_variables(p, pv[out].valueReference, c, cv[inp].valueReference) == 0
     assert execution.connect_real_variables(c, cv["F"].valueReference, p, pv["F"].valueReference) == 0
-    for instance, name, value in parameters(case, method):
+    return libcosim_run(execution, parameters(case, method, extra), steps, h)
+
+
+def run_libcosim_ssp(ssd, case, steps=STEPS, h=H):
+    """The system of `ssd` (an SSD file of the SSP, unpacked), loaded by libcosim's own
+    SSP loader: its connections and its parameter bindings; the load case on top."""
+    from libcosimpy.CosimExecution import CosimExecution
+
+    execution = CosimExecution.from_ssp_file(str(ssd), step_size=libcosim_ns(h))
+    return libcosim_run(execution, parameters(case, None), steps, h)
+
+
+def libcosim_ns(h):
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.WARNING)
+    return round(h * 1e9)
+
+
+def libcosim_run(execution, values, steps, h):
+    """Sets `values` (instance, name, value) as initial values, runs `steps` steps and
+    returns the observed signals (`aligned`)."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimObserver import CosimObserver
+
+    slaves = {
+        name: (execution.slave_index_from_instance_name(name), variables(path))
+        for name, path in (("plant", PLANT), ("controller", CONTROLLER))
+    }
+    for instance, name, value in values:
         index, declared = slaves[instance]
         v = declared[name]
         if v.type == "Integer":
@@ -65,12 +86,13 @@ def run_libcosim(case, method, steps=STEPS, h=H):
         else:
             ok = execution.real_initial_value(index, v.valueReference, float(value))
         assert ok, f"libcosim refused {instance}.{name} = {value}"
+    (p, pv), (c, cv) = slaves["plant"], slaves["controller"]
     observer = CosimObserver.create_time_series(buffer_size=steps + 2)
     execution.add_observer(observer)
     observed = [(p, pv[n].valueReference) for n in SIGNALS] + [(c, cv["F"].valueReference)]
     for index, vr in observed:
         assert observer.start_time_series(index, vr, CosimVariableType.REAL)
-    assert execution.simulate_until(steps * ns), "libcosim stopped early"
+    assert execution.simulate_until(steps * libcosim_ns(h)), "libcosim stopped early"
     series = [libcosim_samples(observer, index, vr, steps) for index, vr in observed]
     return aligned(series)
 
@@ -95,7 +117,7 @@ def libcosim_samples(observer, slave, vr, steps):
     return np.array(values[:])
 
 
-def run_ecos(case, method, steps=STEPS, h=H):
+def run_ecos(case, method, steps=STEPS, h=H, extra=()):
     # ecospy's library needs libtbb.so.12, which PyPI's tbb installs into the venv's lib/.
     ctypes.CDLL(os.path.join(sys.prefix, "lib", "libtbb.so.12"), mode=ctypes.RTLD_GLOBAL)
     from ecospy.EcosSimulation import EcosSimulation
@@ -112,7 +134,7 @@ def run_ecos(case, method, steps=STEPS, h=H):
     types = {"plant": variables(PLANT), "controller": variables(CONTROLLER)}
     values = {
         f"{instance}::{name}": int(value) if types[instance][name].type == "Integer" else float(value)
-        for instance, name, value in parameters(case, method)
+        for instance, name, value in parameters(case, method, extra)
     }
     structure.add_parameter_set("run", values)
     simulation = EcosSimulation(structure=structure, step_size=h)

@@ -25,6 +25,13 @@ def trace(case, method, coupling):
     return np.genfromtxt(path, delimiter=",", names=True)
 
 
+def rig_trace(coupling):
+    """The deployable controller on the deployment study's rig R2 (disturbed case): the
+    same rows as `trace`."""
+    path = _require(DIR / f"rig_deployable_{coupling}.csv")
+    return np.genfromtxt(path, delimiter=",", names=True)
+
+
 def _table(name):
     with open(_require(DIR / name)) as f:
         return list(csv.DictReader(f))

@@ -70,13 +70,23 @@ pub fn vr(fmu: &Fmi2Import, name: &str) -> u32 {
 pub struct Sample {
     /// Communication point [s].
     pub t: f64,
-    /// `x, v, theta, omega, F_applied` of the plant at `t`.
+    /// `x_meas, v, theta_meas, omega, F_applied` of the plant at `t`: what the
+    /// controller read (the state itself with the plant's default, exact sensors).
     pub plant: [f64; 5],
     /// `F` of the controller after its step at `t`.
     pub force: f64,
 }
 
-const PLANT_OUTPUTS: [&str; 5] = ["x", "v", "theta", "omega", "F_applied"];
+/// The plant's outputs the controller reads, and the controller's inputs they feed: the
+/// sensors `x_meas`, `theta_meas` (equal to `x`, `theta` unless the plant's sensor
+/// parameters are set, as the reference runner's measurement is).
+const COUPLING: [(&str, &str); 5] = [
+    ("x_meas", "x"),
+    ("v", "v"),
+    ("theta_meas", "theta"),
+    ("omega", "omega"),
+    ("F_applied", "F_applied"),
+];
 
 pub(crate) fn check<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, String> {
     r.map_err(|e| format!("{what}: {e:?}"))
@@ -137,7 +147,7 @@ fn configure(
 pub struct Run {
     /// One sample per communication point `t_0 … t_{N−1}`.
     pub samples: Vec<Sample>,
-    /// `x, v, theta, omega, F_applied` of the plant at `t_N`.
+    /// `x_meas, v, theta_meas, omega, F_applied` of the plant at `t_N`.
     pub end: [f64; 5],
 }
 
@@ -181,7 +191,7 @@ pub struct Coupled {
     pub plant: InstanceCS,
     /// The controller instance.
     pub controller: InstanceCS,
-    /// The plant's `x, v, theta, omega, F_applied`.
+    /// The plant's `x_meas, v, theta_meas, omega, F_applied`.
     pub y_out: [u32; 5],
     /// The controller's inputs of the same names.
     pub u_in: [u32; 5],
@@ -222,8 +232,8 @@ impl Coupled {
         Ok(Self {
             plant,
             controller,
-            y_out: PLANT_OUTPUTS.map(|n| vr(plant_fmu, n)),
-            u_in: PLANT_OUTPUTS.map(|n| vr(controller_fmu, n)),
+            y_out: COUPLING.map(|(out, _)| vr(plant_fmu, out)),
+            u_in: COUPLING.map(|(_, input)| vr(controller_fmu, input)),
             force_out: [vr(controller_fmu, "F")],
             force_in: [vr(plant_fmu, "F")],
         })

@@ -4,13 +4,17 @@
 //! - `<dir>/<case>_<method>_<coupling>.csv`: `t, x, v, theta, omega, F_applied, F, x_ref`
 //!   at `t_0 … t_N` (the controller's columns are those it computed at `t_k`, empty at
 //!   `t_N`);
-//! - `<dir>/metrics.csv`: the metrics of every run;
+//! - `<dir>/rig_deployable_<coupling>.csv`: the same columns for the deployable
+//!   controller on the deployment study's rig R2 (the disturbed case);
+//! - `<dir>/metrics.csv`: the metrics of every run of the paper;
 //! - `<dir>/paper.csv`: the paper's published values (Tables 1 and 2).
 //!
 //! `cargo run --release -p crane --bin reference -- <dir>`
 
+use crane::deployment;
 use crane::paper::{self, Case, Method, Published};
-use crane::runner::Coupling;
+use crane::plant::Plant;
+use crane::runner::{self, Coupling, Trace};
 use std::fmt::Write;
 
 /// File-name form of a method.
@@ -32,6 +36,47 @@ fn coupling_id(c: Coupling) -> &'static str {
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| format!("{v:?}"))
+}
+
+/// A trace as CSV: `t, x, v, theta, omega, F_applied, F, x_ref` at `t_0 … t_N`, the
+/// controller's columns empty at `t_N`.
+fn trace_csv(trace: &Trace) -> String {
+    let mut csv = String::from("t,x,v,theta,omega,F_applied,F,x_ref\n");
+    for (k, (t, y)) in trace.t.iter().zip(&trace.plant).enumerate() {
+        let s = y.state;
+        let _ = write!(
+            csv,
+            "{t:?},{:?},{:?},{:?},{:?},{:?},",
+            s.x, s.v, s.theta, s.omega, y.f_applied
+        );
+        let _ = match trace.control.get(k) {
+            Some(c) => writeln!(csv, "{:?},{:?}", c.force, c.x_ref),
+            None => writeln!(csv, ","),
+        };
+    }
+    csv
+}
+
+/// The deployable controller on the deployment study's rig R2 (its sensors and drive, the
+/// paper's friction and drag, the nominal load), 20 s at 1 ms: what the SSP's variant
+/// `Deployable.ssd` runs with the disturbed case's parameters.
+fn rig_deployable(coupling: Coupling) -> Trace {
+    let rig = deployment::SCENARIOS[2];
+    let mut config = Case::Disturbed.plant();
+    config.sensors = rig.sensors;
+    config.drive = rig.drive;
+    let mut plant = Plant::new(config).expect("the rig's plant is valid");
+    let mut controller = deployment::Candidate::Deployable
+        .controller()
+        .expect("the deployable set is valid");
+    runner::run(
+        &mut plant,
+        &mut controller,
+        coupling,
+        paper::H,
+        paper::STEPS,
+    )
+    .expect("the deployable set runs on the rig")
 }
 
 fn main() {
@@ -57,22 +102,7 @@ fn main() {
             );
             for coupling in Coupling::ALL {
                 let o = paper::simulate(case, method, coupling).expect("the paper's runs complete");
-                let mut csv = String::from("t,x,v,theta,omega,F_applied,F,x_ref\n");
-                for ((t, y), c) in o.trace.t.iter().zip(&o.trace.plant).zip(&o.trace.control) {
-                    let s = y.state;
-                    let _ = writeln!(
-                        csv,
-                        "{t:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-                        s.x, s.v, s.theta, s.omega, y.f_applied, c.force, c.x_ref
-                    );
-                }
-                let (t, y) = (o.trace.t[paper::STEPS], o.trace.plant[paper::STEPS]);
-                let s = y.state;
-                let _ = writeln!(
-                    csv,
-                    "{t:?},{:?},{:?},{:?},{:?},{:?},,",
-                    s.x, s.v, s.theta, s.omega, y.f_applied
-                );
+                let csv = trace_csv(&o.trace);
                 let name = format!(
                     "{dir}/{}_{}_{}.csv",
                     case.name(),
@@ -94,6 +124,10 @@ fn main() {
                 );
             }
         }
+    }
+    for coupling in Coupling::ALL {
+        let name = format!("{dir}/rig_deployable_{}.csv", coupling_id(coupling));
+        std::fs::write(&name, trace_csv(&rig_deployable(coupling))).expect("cannot write a trace");
     }
     std::fs::write(format!("{dir}/metrics.csv"), metrics).expect("cannot write metrics.csv");
     std::fs::write(format!("{dir}/paper.csv"), published).expect("cannot write paper.csv");

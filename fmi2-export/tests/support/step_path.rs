@@ -75,9 +75,10 @@ fn real(v: Value) -> f64 {
 }
 
 /// The heap allocations of `cycles` set → step (1 ms) → get cycles of model `M` after
-/// initialisation (which may allocate), with the inputs `drive(k, outputs of step k − 1)`;
-/// and the last outputs.
+/// setting `parameters` (Real or Integer, by name) and initialisation (which may
+/// allocate), with the inputs `drive(k, outputs of step k − 1)`; and the last outputs.
 pub fn allocations<M: Model, const I: usize, const O: usize>(
+    parameters: &[(String, Value)],
     inputs: [&str; I],
     outputs: [&str; O],
     cycles: usize,
@@ -106,6 +107,19 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
         // `instantiate` silenced panics (right for the cdylib, with its own std); this
         // test binary wants its assertion messages back.
         drop(std::panic::take_hook());
+        for (name, value) in parameters {
+            let vr = [vr::<M>(name)];
+            let status = match *value {
+                Value::Real(x) => {
+                    ffi::set::<M, f64>(c, "fmi2SetReal", vr.as_ptr(), 1, &x, Value::Real)
+                }
+                Value::Integer(i) => {
+                    ffi::set::<M, i32>(c, "fmi2SetInteger", vr.as_ptr(), 1, &i, Value::Integer)
+                }
+                Value::Boolean(_) => panic!("{name}: a Boolean parameter is not supported here"),
+            };
+            assert_eq!(status, FMI2_OK, "{name} = {value:?}");
+        }
         assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
         assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
         assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);

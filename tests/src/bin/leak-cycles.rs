@@ -1,7 +1,9 @@
 //! The workload `scripts/valgrind.sh` runs under valgrind's memcheck: through the
 //! packaged FMUs' C functions (as any host calls them), for each FMU
 //!
-//! 1. `cycles` × instantiate → set up → initialise → 20 steps with inputs and outputs
+//! 1. `cycles` × instantiate → (every other instance: the shipped parameter set,
+//!    `modelDescription/rig.ssv` or `deployable.ssv`: sensor noise, drive, Kalman
+//!    filter) → set up → initialise → 20 steps with inputs and outputs
 //!    → an FMU state taken, serialized, deserialized, set and freed → terminate → free;
 //!    every tenth instance is freed with a state still held (the FMU frees it) and then
 //!    freed a second time (ignored);
@@ -11,6 +13,7 @@
 
 use crane_fmu_tests::host::{Host, OK};
 use fmi::fmi2::binding::{Fmi2Binding, fmi2Component, fmi2FMUstate};
+use model_description::ssv::Value;
 use std::ptr::null_mut;
 
 fn check(what: &str, status: u32) {
@@ -38,14 +41,31 @@ unsafe fn serialize(lib: &Fmi2Binding, c: fmi2Component, state: fmi2FMUstate) ->
     }
 }
 
+/// The shipped parameter set `name` (`modelDescription/<name>.ssv`).
+fn shipped(name: &str) -> Vec<(String, Value)> {
+    let path = format!(
+        "{}/../modelDescription/{name}.ssv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    model_description::ssv::parameters(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
 fn main() {
     let cycles: usize = std::env::args()
         .nth(1)
         .map(|a| a.parse().expect("cycles: a number"))
         .unwrap_or(1000);
     let h = 1e-3;
-    for (id, input, output) in [("fmu_plant", "F", "x"), ("fmu_controller", "x", "F")] {
+    for (id, input, output, set) in [
+        ("fmu_plant", "F", "x", "rig"),
+        ("fmu_controller", "x", "F", "deployable"),
+    ] {
         let host = Host::new(id);
+        let set: Vec<(u32, Value)> = shipped(set)
+            .into_iter()
+            .map(|(name, value)| (host.vr(&name), value))
+            .collect();
         let lib = &host.lib;
         let (u, y) = (host.vr(input), host.vr(output));
         // SAFETY: every instance is live between its instantiate and free; every array
@@ -54,6 +74,14 @@ fn main() {
             for k in 0..cycles {
                 let c = host.instantiate(&format!("cycle-{k}"));
                 assert!(!c.is_null(), "instantiate");
+                for (vr, value) in set.iter().filter(|_| k % 2 == 1) {
+                    let status = match *value {
+                        Value::Real(x) => lib.fmi2SetReal(c, vr, 1, &x),
+                        Value::Integer(i) => lib.fmi2SetInteger(c, vr, 1, &i),
+                        Value::Boolean(b) => lib.fmi2SetBoolean(c, vr, 1, &i32::from(b)),
+                    };
+                    check("set parameter", status);
+                }
                 check("setup", lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0));
                 check("enter", lib.fmi2EnterInitializationMode(c));
                 check("exit", lib.fmi2ExitInitializationMode(c));
