@@ -5,8 +5,8 @@
 # run in-process on the mutated code:
 #   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs)
 #                  and the model crates' (FMU states of every law, through crane's
-#                  Persist), without the snapshot of docs/reproduction.md, which only
-#                  says that something changed;
+#                  Persist), without the snapshots of docs/reproduction.md and
+#                  docs/deployment/map.csv, which only say that something changed;
 #   fmi2-export    fmi2-export's tests and the model crates' (FMU states through the C
 #                  entry points in-process, golden XML, allocations);
 #   fmu-plant,     their own tests and fmi2-export's.
@@ -15,7 +15,8 @@
 # (they refuse stale FMUs), so they are not the judge here. Writes
 # target/mutants/<crate>/mutants.out and prints the score per crate; docs/testing.md
 # records a run and argues every missed mutant. Takes about an hour on 2 cores.
-# Usage: scripts/mutants.sh [--list] [crate ...]   (default: all four)
+# Usage: scripts/mutants.sh [--list] [--re REGEX] [crate ...]   (default: all four;
+#        --re: only the mutants whose name matches, e.g. to re-judge a run's missed ones)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,8 +24,9 @@ version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
   cargo install --locked cargo-mutants --version "$version"
 fi
-list=()
+list=() filter=()
 if [ "${1:-}" = --list ]; then list=(--list); shift; fi
+if [ "${1:-}" = --re ]; then filter=(--re "$2"); shift 2; fi
 crates=("$@")
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi2-export fmu-plant fmu-controller)
 
@@ -33,7 +35,8 @@ shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
 for crate in "${crates[@]}"; do
   case "$crate" in
     crane) tests=crane,fmu-plant,fmu-controller
-      skip=(-- -- --skip committed_reproduction_is_current --skip packing_twice_gives_the_bytes_of_the_shipped_fmu) ;;
+      skip=(-- -- --skip committed_reproduction_is_current --skip the_committed_map_holds_what_the_study_measures_now
+        --skip packing_twice_gives_the_bytes_of_the_shipped_fmu) ;;
     fmi2-export) tests=fmi2-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
     fmu-plant|fmu-controller) tests=$crate,fmi2-export skip=("${shipped[@]}") ;;
     *) echo "unknown crate $crate: crane, fmi2-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
@@ -45,7 +48,7 @@ for crate in "${crates[@]}"; do
   out=target/mutants/$crate
   mkdir -p "$out"
   status=0
-  cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" "${skip[@]}" || status=$?
+  cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" "${filter[@]}" "${skip[@]}" || status=$?
   # Exit 2: some mutants were missed (listed in missed.txt); anything else but 0 is a failure.
   if [ "$status" -ne 0 ] && [ "$status" -ne 2 ]; then
     echo "cargo mutants failed on $crate (exit $status)" >&2

@@ -593,6 +593,10 @@ mod tests {
         assert_eq!(plant.substeps(1e-3).unwrap(), 10);
         assert_eq!(plant.substeps(1.05e-3).unwrap(), 11);
         assert_eq!(plant.substeps(1e-6).unwrap(), 1);
+        // At most 10⁶ sub-steps per step, the bound included (h_max = 2⁻⁷ s, exact).
+        let coarse = free_plant(0.0, 0.0078125);
+        assert_eq!(coarse.substeps(7812.5).unwrap(), 1_000_000);
+        assert!(coarse.substeps(7812.5 + 0.0078125).is_err());
         // One 3 ms step equals three 1 ms steps when the sub-step is the same length.
         let (mut a, mut b) = (free_plant(0.2, 1e-4), free_plant(0.2, 1e-4));
         a.step(10.0, 3e-3).unwrap();

@@ -210,6 +210,15 @@ fn every_method_and_case_runs_to_the_end_with_finite_samples() {
                 let o = simulate(case, method, coupling).unwrap();
                 assert_eq!(o.trace.plant.len(), 20_001);
                 assert_eq!(o.trace.control.len(), 20_000);
+                // t_k = k·h up to and including t_N = N·h.
+                assert!(
+                    o.trace
+                        .t
+                        .iter()
+                        .enumerate()
+                        .all(|(k, &t)| t == k as f64 * 1e-3)
+                );
+                assert_eq!(o.trace.t.len(), 20_001);
                 assert!(
                     o.trace
                         .control

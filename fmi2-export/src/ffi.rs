@@ -1324,3 +1324,167 @@ macro_rules! export_fmi2 {
         }
     };
 }
+
+#[cfg(test)]
+mod tests {
+    //! What reaches the host's logger, in-process: the `fmi` importer's callbacks forward
+    //! every line to the `log` crate, which [`Lines`] records per instance name.
+    use super::*;
+    use crate::test_model::TestModel;
+    use std::sync::Mutex;
+
+    static LINES: Mutex<Vec<(String, log::Level, String)>> = Mutex::new(Vec::new());
+
+    struct Lines;
+
+    impl log::Log for Lines {
+        fn enabled(&self, _: &log::Metadata) -> bool {
+            true
+        }
+        fn log(&self, record: &log::Record) {
+            let line = (
+                record.target().to_string(),
+                record.level(),
+                record.args().to_string(),
+            );
+            LINES.lock().unwrap().push(line);
+        }
+        fn flush(&self) {}
+    }
+
+    /// The lines logged so far by instance `name`.
+    fn lines(name: &str) -> Vec<(log::Level, String)> {
+        LINES
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|(n, ..)| n == name)
+            .map(|(_, level, message)| (*level, message.clone()))
+            .collect()
+    }
+
+    /// A new instance of the test model named `name`, logging off.
+    fn instance(name: &std::ffi::CStr) -> (Fmi2Component, Box<fmi::fmi2::CallbackFunctions>) {
+        static LOGGER: std::sync::Once = std::sync::Once::new();
+        LOGGER.call_once(|| {
+            log::set_logger(&Lines).unwrap();
+            log::set_max_level(log::LevelFilter::Trace);
+        });
+        let guid = CString::new(crate::guid::<TestModel>()).unwrap();
+        let callbacks = Box::new(fmi::fmi2::CallbackFunctions::default());
+        // SAFETY: NUL-terminated strings and a callbacks struct with the layout of ours
+        // (checked field by field in tests/tests/abi.rs), alive for the instance.
+        let c = unsafe {
+            instantiate::<TestModel>(
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                c"".as_ptr(),
+                (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        // `instantiate` silenced panics (right for the cdylib); the test's assertion
+        // messages are wanted back.
+        drop(std::panic::take_hook());
+        (c, callbacks)
+    }
+
+    #[test]
+    fn errors_are_logged_always_calls_only_when_asked() {
+        let (c, _callbacks) = instance(c"log-a");
+        // SAFETY: `c` is live until the free at the end; arrays hold what `n` says.
+        unsafe {
+            assert_eq!(do_step::<TestModel>(c, 0.0, 1e-3), FMI2_ERROR);
+            let logged = lines("log-a");
+            assert_eq!(logged.len(), 1, "{logged:?}");
+            assert_eq!(logged[0].0, log::Level::Error);
+            assert!(logged[0].1.contains("fmi2DoStep"), "{logged:?}");
+            free_instance::<TestModel>(c);
+        }
+        let (c, _callbacks) = instance(c"log-b");
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(
+                setup_experiment::<TestModel>(c, 0, 0.0, 0.0, 0, 0.0),
+                FMI2_OK
+            );
+            assert!(lines("log-b").is_empty(), "logging off: no call is logged");
+            let calls = [c"logCalls".as_ptr()];
+            assert_eq!(
+                set_debug_logging::<TestModel>(c, 1, 1, calls.as_ptr()),
+                FMI2_OK
+            );
+            assert_eq!(enter_initialization_mode::<TestModel>(c), FMI2_OK);
+            let logged = lines("log-b");
+            assert!(
+                logged
+                    .iter()
+                    .any(|(_, m)| m.contains("fmi2EnterInitializationMode")),
+                "{logged:?}"
+            );
+            assert_eq!(
+                set_debug_logging::<TestModel>(c, 0, 0, std::ptr::null()),
+                FMI2_OK
+            );
+            let before = lines("log-b").len();
+            assert_eq!(exit_initialization_mode::<TestModel>(c), FMI2_OK);
+            assert_eq!(lines("log-b").len(), before, "logging off again");
+            free_instance::<TestModel>(c);
+        }
+    }
+
+    #[test]
+    fn null_arrays_and_panics_are_refused_with_what_happened() {
+        for (n, name, expected) in [
+            (1, c"log-c1", "value is NULL"),
+            (2, c"log-c2", "value is NULL with 2 elements"),
+        ] {
+            let (c, _callbacks) = instance(name);
+            let vr = [0u32, 1];
+            // SAFETY: `c` is live until the free; the NULL array is what is under test.
+            unsafe {
+                let status = set::<TestModel, f64>(
+                    c,
+                    "fmi2SetReal",
+                    vr.as_ptr(),
+                    n,
+                    std::ptr::null(),
+                    Value::Real,
+                );
+                assert_eq!(status, FMI2_ERROR);
+                free_instance::<TestModel>(c);
+            }
+            let last = lines(name.to_str().unwrap()).pop().unwrap().1;
+            assert!(last.ends_with(expected), "{last}");
+        }
+        let (c, _callbacks) = instance(c"log-d");
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(
+                setup_experiment::<TestModel>(c, 0, 0.0, 0.0, 0, 0.0),
+                FMI2_OK
+            );
+            assert_eq!(enter_initialization_mode::<TestModel>(c), FMI2_OK);
+            assert_eq!(exit_initialization_mode::<TestModel>(c), FMI2_OK);
+            let u = [2u32];
+            let status = set::<TestModel, f64>(c, "fmi2SetReal", u.as_ptr(), 1, &42.0, Value::Real);
+            assert_eq!(status, FMI2_OK);
+            assert_eq!(do_step::<TestModel>(c, 0.0, 1e-3), FMI2_ERROR);
+            let last = lines("log-d").pop().unwrap().1;
+            assert!(last.contains("the test model panics at u = 42"), "{last}");
+            free_instance::<TestModel>(c);
+        }
+    }
+
+    #[test]
+    fn version_and_types_platform_are_the_standard_strings() {
+        // SAFETY: both return static NUL-terminated strings.
+        unsafe {
+            assert_eq!(CStr::from_ptr(get_version()).to_str(), Ok("2.0"));
+            assert_eq!(CStr::from_ptr(get_types_platform()).to_str(), Ok("default"));
+        }
+    }
+}

@@ -412,6 +412,12 @@ mod tests {
         }
         // The constant `k` has no setter; its value reference refuses a Real.
         assert!(!settable(Instantiated, "k", Value::Real(1.0)));
+        // The refusal says what the variable is and in which state.
+        let mut i = stepping(None);
+        assert_eq!(
+            i.set(&[vr("p")], |_| Value::Real(2.0)).unwrap_err(),
+            "p (Parameter, Fixed) cannot be set in state StepComplete"
+        );
     }
 
     #[test]
@@ -502,6 +508,14 @@ mod tests {
         k.do_step(0.0, 1e6).unwrap();
         assert_eq!(k.sim.time, 1e6);
         assert!((k.sim.model.y - 2.0 * 0.5 * 1.0 * 1e6).abs() < 1e-6);
+        // Beyond t = 1 s the tolerances are relative: 1e-9 · 1e6 s = 1 ms here.
+        k.do_step(1e6 + 5e-4, 1.0).unwrap();
+        assert!(k.do_step(k.sim.time + 2e-3, 1.0).is_err());
+        let mut far = stepping(Some(100.0));
+        far.do_step(0.0, 100.0 + 5e-8).unwrap();
+        // The stop time's tolerance includes its bound exactly.
+        let mut edge = stepping(Some(1.0));
+        edge.do_step(0.0, 1.0 + TIME_TOLERANCE).unwrap();
     }
 
     #[test]

@@ -282,7 +282,7 @@ mod tests {
         // Word 0 the state index, 1 the time, 2 and 3 the stop time, then the settable
         // variables in table order (p, q, u, mode, flag), then y, steps, initialised.
         type Edit = fn(&mut Vec<f64>);
-        let cases: [(Edit, &str); 12] = [
+        let cases: [(Edit, &str); 13] = [
             (|w| w[0] = 5.0, "invalid state index 5"),
             (|w| w[0] = 1.5, "invalid state index 1.5"),
             (|w| w[0] = -1.0, "invalid state index -1"),
@@ -292,6 +292,7 @@ mod tests {
             (|w| w[4] = 11.0, "p = 11 is out of range"),
             (|w| w[7] = 2.5, "invalid value 2.5 for mode"),
             (|w| w[7] = 4.0, "mode = 4 is out of range"),
+            (|w| w[7] = 3e9, "invalid value 3000000000 for mode"),
             (|w| w[8] = 0.5, "invalid value 0.5 for flag"),
             (|w| w.truncate(11), "missing dynamic words"),
             (|w| w.push(0.0), "more words than this model reads"),

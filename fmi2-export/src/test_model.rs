@@ -2,7 +2,8 @@
 //! knows, so the state machine's per-variable rules and the FMU-state format can be
 //! checked in-process, without a real FMU.
 //!
-//! `y` accumulates `u · q · p · h` over the steps; `initialize` refuses `p > 9`.
+//! `y` accumulates `u · q · p · h` over the steps; `initialize` refuses `p > 9`; a step
+//! with `u = 42` panics.
 
 use crate::Model;
 use crate::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
@@ -150,6 +151,7 @@ impl Model for TestModel {
         if !self.u.is_finite() {
             return Err("u is not finite".into());
         }
+        assert!(self.u != 42.0, "the test model panics at u = 42");
         self.y += self.u * self.q * self.p * h;
         self.steps += 1.0;
         Ok(())

@@ -8,7 +8,7 @@
 mod fmu_state;
 
 use fmu_controller::ControllerFmu;
-use fmu_state::{Setting, continues_exactly};
+use fmu_state::{Setting, continues_exactly, restores_before_initialisation};
 
 /// Plant outputs of a moving, swinging crane at step `k` (1 ms).
 fn moving(k: usize) -> Vec<(&'static str, f64)> {
@@ -57,4 +57,19 @@ fn every_law_continues_exactly_after_get_set_and_serialize() {
     for settings in cases {
         continues_exactly::<ControllerFmu>(settings, 300, moving);
     }
+}
+
+#[test]
+fn a_state_taken_before_initialisation_restores_the_configuration() {
+    use Setting::{Integer, Real};
+    restores_before_initialisation::<ControllerFmu>(
+        &[
+            Integer("estimator", 2),
+            Integer("switching", 2),
+            Real("Lambda", 5.0),
+        ],
+        Real("Lambda", 20.0),
+        30,
+        moving,
+    );
 }

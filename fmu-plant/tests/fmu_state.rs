@@ -8,7 +8,7 @@
 mod fmu_state;
 
 use fmu_plant::PlantFmu;
-use fmu_state::{Setting, continues_exactly};
+use fmu_state::{Setting, continues_exactly, restores_before_initialisation};
 
 #[test]
 fn the_plant_continues_exactly_after_get_set_and_serialize() {
@@ -43,4 +43,19 @@ fn the_plant_continues_exactly_after_get_set_and_serialize() {
     ] {
         continues_exactly::<PlantFmu>(settings, 300, drive);
     }
+}
+
+#[test]
+fn a_state_taken_before_initialisation_restores_the_configuration() {
+    use Setting::{Integer, Real};
+    restores_before_initialisation::<PlantFmu>(
+        &[
+            Integer("disturbance", 2),
+            Real("x_noise", 2e-4),
+            Real("m", 3.0),
+        ],
+        Real("m", 30.0),
+        30,
+        |k| vec![("F", 10.0 + k as f64)],
+    );
 }

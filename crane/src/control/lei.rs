@@ -192,8 +192,13 @@ mod tests {
 
     /// `(F, s)` of the two samples of `reading`: A at t = 0, B at t = 0.1 s.
     fn run(reading: LeiReading) -> [(f64, f64); 2] {
+        run_with(reading, LeiParams::PAPER.alpha1)
+    }
+
+    fn run_with(reading: LeiReading, alpha1: f64) -> [(f64, f64); 2] {
         let mut law = Lei::new(LeiParams {
             reading,
+            alpha1,
             ..LeiParams::PAPER
         })
         .unwrap();
@@ -252,6 +257,24 @@ mod tests {
             assert!(
                 close(got.0, want.0) && close(got.1, want.1),
                 "{got:?}, by hand {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn alpha1_weighs_the_cart_terms_in_both_readings() {
+        // At A with α1 = 2: x − P_d = −2, ẋ = 0.5, swing 0, swing rate 0.768.
+        let (p_g, d_g) = (1.4 * 2.0 * -2.0, 2.65 * 2.0 * 0.5 - 0.768);
+        let (p_r, d_r) = (1.4 * (2.0 * -2.0), 2.65 * (2.0 * 0.5 - 0.768));
+        for (reading, p, d, s) in [
+            (LeiReading::GainsOnCart, p_g, d_g, p_g / 1.4 + d_g / 2.65),
+            (LeiReading::GainsOnChi, p_r, d_r, p_r + d_r),
+        ] {
+            let got = run_with(reading, 2.0)[0];
+            let want = by_hand(p, d, s, 0.0, 0.0, 0.0)[0];
+            assert!(
+                close(got.0, want.0) && close(got.1, want.1),
+                "{reading:?}: {got:?}, by hand {want:?}"
             );
         }
     }

@@ -105,6 +105,11 @@ impl<M: Model> Instance<M> {
     }
 
     fn initialise(&self, stop: f64) {
+        self.enter_initialisation(stop);
+        self.exit_initialisation();
+    }
+
+    fn enter_initialisation(&self, stop: f64) {
         // SAFETY: a live instance.
         unsafe {
             assert_eq!(
@@ -112,8 +117,15 @@ impl<M: Model> Instance<M> {
                 FMI2_OK
             );
             assert_eq!(ffi::enter_initialization_mode::<M>(self.c), FMI2_OK);
-            assert_eq!(ffi::exit_initialization_mode::<M>(self.c), FMI2_OK);
         }
+    }
+
+    fn exit_initialisation(&self) {
+        // SAFETY: a live instance.
+        assert_eq!(
+            unsafe { ffi::exit_initialization_mode::<M>(self.c) },
+            FMI2_OK
+        );
     }
 
     /// Sets the inputs, then steps from `t_k = k·h`.
@@ -128,6 +140,17 @@ impl<M: Model> Instance<M> {
 
     /// Every variable of the table, as bits, and `fmi2LastSuccessfulTime`.
     fn everything(&self) -> Vec<u64> {
+        let mut out = self.values();
+        let mut t = f64::NAN;
+        // SAFETY: a live instance, one value.
+        let s = unsafe { ffi::get_real_status::<M>(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        assert_eq!(s, FMI2_OK);
+        out.push(t.to_bits());
+        out
+    }
+
+    /// Every variable of the table, as bits.
+    fn values(&self) -> Vec<u64> {
         let mut out = Vec::new();
         for v in M::variables() {
             // SAFETY (each arm): a live instance, one value.
@@ -166,11 +189,6 @@ impl<M: Model> Instance<M> {
             };
             out.push(bits);
         }
-        let mut t = f64::NAN;
-        // SAFETY: a live instance, one value.
-        let s = unsafe { ffi::get_real_status::<M>(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
-        assert_eq!(s, FMI2_OK);
-        out.push(t.to_bits());
         out
     }
 
@@ -275,6 +293,54 @@ pub fn continues_exactly<M: Model>(
         &drive,
         "fmi2DeSerializeFMUstate into another instance",
     );
+}
+
+/// A state taken before initialisation means what it says too: an instance configured
+/// by `settings` takes its state, is set to `other` (a different parameter value), and
+/// gets the state back (directly, and through serialization into a fresh instance);
+/// then in initialisation mode (where the values can be read) it must show what an
+/// instance only configured shows, and after it run `n` steps exactly as that one. A
+/// control instance configured and set to `other` must differ.
+pub fn restores_before_initialisation<M: Model>(
+    settings: &[Setting],
+    other: Setting,
+    n: usize,
+    drive: impl Fn(usize) -> Vec<(&'static str, f64)>,
+) {
+    let stop = n as f64 * H;
+    let [reference, twin, control] = ["reference", "twin", "control"].map(Instance::<M>::new);
+    for i in [&reference, &twin, &control] {
+        for &s in settings {
+            i.set(s);
+        }
+    }
+    control.set(other);
+    let state = twin.get_state();
+    let bytes = twin.serialize(state);
+    twin.set(other);
+    twin.set_state(state);
+    let fresh = Instance::<M>::new("fresh");
+    let restored = fresh.deserialize(&bytes);
+    fresh.set_state(restored);
+    let all = [&reference, &twin, &fresh, &control];
+    for i in all {
+        i.enter_initialisation(stop);
+    }
+    let configured = reference.values();
+    assert_ne!(control.values(), configured, "{other:?} changes nothing");
+    assert_eq!(twin.values(), configured, "after fmi2SetFMUstate");
+    assert_eq!(fresh.values(), configured, "after fmi2DeSerializeFMUstate");
+    for i in all {
+        i.exit_initialisation();
+    }
+    for k in 0..n {
+        for i in [&reference, &twin, &fresh] {
+            i.step(k, &drive(k));
+        }
+        let expected = reference.everything();
+        assert!(twin.everything() == expected, "twin, step {k}");
+        assert!(fresh.everything() == expected, "fresh, step {k}");
+    }
 }
 
 /// From step `from` on, `instance` must show what the reference showed at every step,
