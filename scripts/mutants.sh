@@ -15,8 +15,9 @@
 # (they refuse stale FMUs), so they are not the judge here. Writes
 # target/mutants/<crate>/mutants.out and prints the score per crate; docs/testing.md
 # records a run and argues every missed mutant. Takes about an hour on 2 cores.
-# Usage: scripts/mutants.sh [--list] [--re REGEX] [crate ...]   (default: all four;
-#        --re: only the mutants whose name matches, e.g. to re-judge a run's missed ones)
+# Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [crate ...]
+#   (default: all four crates; --re: only the mutants whose name matches, e.g. to re-judge
+#   a run's missed ones; --in-diff: only those on the lines a diff changes, e.g. new code)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,8 +26,13 @@ if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; th
   cargo install --locked cargo-mutants --version "$version"
 fi
 list=() filter=()
-if [ "${1:-}" = --list ]; then list=(--list); shift; fi
-if [ "${1:-}" = --re ]; then filter=(--re "$2"); shift 2; fi
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --list) list=(--list); shift ;;
+    --re|--in-diff) filter+=("$1" "$2"); shift 2 ;;
+    *) break ;;
+  esac
+done
 crates=("$@")
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi2-export fmu-plant fmu-controller)
 
@@ -42,7 +48,7 @@ for crate in "${crates[@]}"; do
     *) echo "unknown crate $crate: crane, fmi2-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
   esac
   if [ ${#list[@]} -gt 0 ]; then
-    echo "$crate: $(cargo mutants --list -p "$crate" | wc -l) mutants"
+    echo "$crate: $(cargo mutants --list -p "$crate" "${filter[@]}" | wc -l) mutants"
     continue
   fi
   out=target/mutants/$crate

@@ -519,6 +519,7 @@ fn every_declared_range_is_enforced_with_name_and_range_and_bounds_are_accepted(
 #[test]
 fn undefined_codes_are_refused_with_every_code_and_its_meaning() {
     let mut checked = 0;
+    let mut names = Vec::new();
     for s in &SUBJECTS {
         let host = Host::new(s.id);
         let d = declarations(&host);
@@ -529,6 +530,7 @@ fn undefined_codes_are_refused_with_every_code_and_its_meaning() {
             .collect();
         assert!(!coded.is_empty(), "{}: no choice parameter", s.id);
         for (name, _, a) in coded {
+            names.push(name.clone());
             assert!(
                 !d.variables.iter().any(|(_, tag, _)| tag == "Enumeration"),
                 "{}: an <Enumeration> that OSP masters skip",
@@ -575,10 +577,21 @@ fn undefined_codes_are_refused_with_every_code_and_its_meaning() {
         }
     }
     println!("codes: {checked} undefined codes refused with every code and its meaning");
+    names.sort_unstable();
+    let every = [
+        "disturbance",
+        "estimator",
+        "force_source",
+        "law",
+        "lei_reading",
+        "switching",
+        "wu_reading",
+    ];
+    assert_eq!(names, every, "the choice parameters of both FMUs");
     assert_eq!(
         checked,
-        5 * 2 * 5,
-        "five choice parameters, five bad codes, two calls each"
+        every.len() * 5 * 2,
+        "five bad codes, two calls each"
     );
 }
 

@@ -319,41 +319,54 @@ mod tests {
     #[test]
     fn the_law_is_eq_18_worked_out_at_a_state() {
         // No anti-sway term, so the reference is the trajectory's smooth part (tested in
-        // its own module); eq. (18) by hand on top of it.
-        let p = TdeSmcParams {
-            trajectory: TrajectoryParams {
-                k_theta: 0.0,
-                epsilon: 4.0,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        };
-        let mut c = TdeSmc::new(p).unwrap();
-        c.sample(0.0, &Measurement::default()).unwrap();
-        let y = Measurement {
-            x: 0.1,
-            v: 0.4,
-            theta: 0.05,
-            omega: -0.1,
-            f_applied: 60.0,
-        };
-        let out = c.sample(0.01, &y).unwrap();
-        let r = Trajectory::new(p.trajectory).unwrap().smooth(0.01);
-        // Ñ = 60 − 35 (0.4 − 0)/0.01 = −1340; e = 0.1 − x_r, ė = 0.4 − ẋ_r, s = ė + 10 e;
-        // F = Ñ + 35 (ẍ_r − 10 ė − 2 sgn(s) − 40 s).
-        let (e, e_dot) = (0.1 - r.x, 0.4 - r.v);
-        let s = e_dot + 10.0 * e;
-        let f = -1340.0 + 35.0 * (r.a - 10.0 * e_dot - 2.0 * s.signum() - 40.0 * s);
-        assert!((out.n_hat + 1340.0).abs() < 1e-9, "{out:?}");
-        assert!(
-            (out.e - e).abs() < 1e-15 && (out.s - s).abs() < 1e-12,
-            "{out:?}"
-        );
-        assert!(
-            (out.force - f).abs() < 1e-9 * f.abs(),
-            "{out:?}, by hand {f}"
-        );
-        assert_eq!(out.x_ref, r.x);
+        // its own module); eq. (18) by hand on top of it, with each switching function
+        // (φ = 10 m/s puts s inside the boundary layer, where sat and tanh are not ±1).
+        let phi = 10.0;
+        type ByHand = fn(f64) -> f64;
+        let by_hand: [(Switching, ByHand); 3] = [
+            (Switching::Sign, f64::signum),
+            (Switching::Saturation, |s| s / 10.0),
+            (Switching::Tanh, |s| libm::tanh(s / 10.0)),
+        ];
+        for (switching, sw) in by_hand {
+            let p = TdeSmcParams {
+                switching,
+                phi,
+                trajectory: TrajectoryParams {
+                    k_theta: 0.0,
+                    epsilon: 4.0,
+                    ..TrajectoryParams::PAPER
+                },
+                ..TdeSmcParams::PAPER
+            };
+            let mut c = TdeSmc::new(p).unwrap();
+            c.sample(0.0, &Measurement::default()).unwrap();
+            let y = Measurement {
+                x: 0.1,
+                v: 0.4,
+                theta: 0.05,
+                omega: -0.1,
+                f_applied: 60.0,
+            };
+            let out = c.sample(0.01, &y).unwrap();
+            let r = Trajectory::new(p.trajectory).unwrap().smooth(0.01);
+            // Ñ = 60 − 35 (0.4 − 0)/0.01 = −1340; e = 0.1 − x_r, ė = 0.4 − ẋ_r,
+            // s = ė + 10 e; F = Ñ + 35 (ẍ_r − 10 ė − 2 sw(s) − 40 s).
+            let (e, e_dot) = (0.1 - r.x, 0.4 - r.v);
+            let s = e_dot + 10.0 * e;
+            assert!(s.abs() < phi, "s = {s} must be inside the layer");
+            let f = -1340.0 + 35.0 * (r.a - 10.0 * e_dot - 2.0 * sw(s) - 40.0 * s);
+            assert!((out.n_hat + 1340.0).abs() < 1e-9, "{out:?}");
+            assert!(
+                (out.e - e).abs() < 1e-15 && (out.s - s).abs() < 1e-12,
+                "{out:?}"
+            );
+            assert!(
+                (out.force - f).abs() < 1e-9 * f.abs(),
+                "{switching:?}: {out:?}, by hand {f}"
+            );
+            assert_eq!(out.x_ref, r.x);
+        }
     }
 
     #[test]
