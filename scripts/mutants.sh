@@ -13,11 +13,16 @@
 #   fmu-controller
 # The black-box suites of tests/ load target/fmu/*.fmu, which a mutant never reaches
 # (they refuse stale FMUs), so they are not the judge here. Writes
-# target/mutants/<crate>/mutants.out and prints the score per crate; docs/testing.md
-# records a run and argues every missed mutant. Takes about an hour on 2 cores.
-# Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [crate ...]
+# target/mutants/<crate>/mutants.out, and the report (scripts/mutants_report.py: the
+# score, every missed mutant with its argument from docs/testing/equivalent.txt or NOT
+# ARGUED) to docs/testing/<crate>.md, or for a filtered run to
+# target/mutants/<crate>/report.md unless --report names a file. Exits 1 if a missed
+# mutant is not argued. All four crates take about three hours on 2 cores.
+# Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [--shard K/N]
+#                           [--report FILE] [crate ...]
 #   (default: all four crates; --re: only the mutants whose name matches, e.g. to re-judge
-#   a run's missed ones; --in-diff: only those on the lines a diff changes, e.g. new code)
+#   a run's missed ones; --in-diff: only those on the lines a diff changes, e.g. new code;
+#   --shard K/N: the K-th of N interleaved parts, a sample)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,11 +30,12 @@ version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
   cargo install --locked cargo-mutants --version "$version"
 fi
-list=() filter=()
+list=() filter=() report=
 while [ $# -gt 0 ]; do
   case "$1" in
     --list) list=(--list); shift ;;
-    --re|--in-diff) filter+=("$1" "$2"); shift 2 ;;
+    --re|--in-diff|--shard) filter+=("$1" "$2"); shift 2 ;;
+    --report) report=$2; shift 2 ;;
     *) break ;;
   esac
 done
@@ -55,13 +61,16 @@ for crate in "${crates[@]}"; do
   mkdir -p "$out"
   status=0
   cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" "${filter[@]}" "${skip[@]}" || status=$?
-  # Exit 2: some mutants were missed (listed in missed.txt); anything else but 0 is a failure.
-  if [ "$status" -ne 0 ] && [ "$status" -ne 2 ]; then
+  # Exit 2: some mutants were missed; 3: some timed out (caught); anything else is a failure.
+  if [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 3 ]; then
     echo "cargo mutants failed on $crate (exit $status)" >&2
     exit "$status"
   fi
-  m=$out/mutants.out
-  caught=$(wc -l < "$m/caught.txt"); missed=$(wc -l < "$m/missed.txt")
-  timeout=$(wc -l < "$m/timeout.txt"); unviable=$(wc -l < "$m/unviable.txt")
-  echo "$crate: $caught caught, $missed missed, $timeout timeouts, $unviable unviable"
+  if [ ${#filter[@]} -eq 0 ]; then
+    scope="all mutants" file=docs/testing/$crate.md
+  else
+    scope="${filter[*]}" file=${report:-$out/report.md}
+  fi
+  python3 scripts/mutants_report.py "$crate" "$out" "$scope" "$file" || unargued=1
 done
+exit "${unargued:-0}"

@@ -1363,8 +1363,11 @@ mod tests {
             .collect()
     }
 
-    /// A new instance of the test model named `name`, logging off.
-    fn instance(name: &std::ffi::CStr) -> (Fmi2Component, Box<fmi::fmi2::CallbackFunctions>) {
+    /// A new instance of the test model named `name`, with `loggingOn` = `logging_on`.
+    fn instance(
+        name: &std::ffi::CStr,
+        logging_on: Fmi2Boolean,
+    ) -> (Fmi2Component, Box<fmi::fmi2::CallbackFunctions>) {
         static LOGGER: std::sync::Once = std::sync::Once::new();
         LOGGER.call_once(|| {
             log::set_logger(&Lines).unwrap();
@@ -1382,7 +1385,7 @@ mod tests {
                 c"".as_ptr(),
                 (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
                 0,
-                0,
+                logging_on,
             )
         };
         assert!(!c.is_null());
@@ -1394,7 +1397,7 @@ mod tests {
 
     #[test]
     fn errors_are_logged_always_calls_only_when_asked() {
-        let (c, _callbacks) = instance(c"log-a");
+        let (c, _callbacks) = instance(c"log-a", 0);
         // SAFETY: `c` is live until the free at the end; arrays hold what `n` says.
         unsafe {
             assert_eq!(do_step::<TestModel>(c, 0.0, 1e-3), FMI2_ERROR);
@@ -1404,7 +1407,7 @@ mod tests {
             assert!(logged[0].1.contains("fmi2DoStep"), "{logged:?}");
             free_instance::<TestModel>(c);
         }
-        let (c, _callbacks) = instance(c"log-b");
+        let (c, _callbacks) = instance(c"log-b", 0);
         // SAFETY: as above.
         unsafe {
             assert_eq!(
@@ -1434,6 +1437,18 @@ mod tests {
             assert_eq!(lines("log-b").len(), before, "logging off again");
             free_instance::<TestModel>(c);
         }
+        // `loggingOn` at instantiation enables the default categories (errors and
+        // warnings), not the calls.
+        let (c, _callbacks) = instance(c"log-e", 1);
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(
+                setup_experiment::<TestModel>(c, 0, 0.0, 0.0, 0, 0.0),
+                FMI2_OK
+            );
+            assert!(lines("log-e").is_empty(), "{:?}", lines("log-e"));
+            free_instance::<TestModel>(c);
+        }
     }
 
     #[test]
@@ -1442,7 +1457,7 @@ mod tests {
             (1, c"log-c1", "value is NULL"),
             (2, c"log-c2", "value is NULL with 2 elements"),
         ] {
-            let (c, _callbacks) = instance(name);
+            let (c, _callbacks) = instance(name, 0);
             let vr = [0u32, 1];
             // SAFETY: `c` is live until the free; the NULL array is what is under test.
             unsafe {
@@ -1460,7 +1475,7 @@ mod tests {
             let last = lines(name.to_str().unwrap()).pop().unwrap().1;
             assert!(last.ends_with(expected), "{last}");
         }
-        let (c, _callbacks) = instance(c"log-d");
+        let (c, _callbacks) = instance(c"log-d", 0);
         // SAFETY: as above.
         unsafe {
             assert_eq!(

@@ -54,3 +54,12 @@ fn cycles(parameters: &[(String, Value)]) {
         "allocations in 10,000 set + doStep + get cycles with {parameters:?}"
     );
 }
+
+#[test]
+fn freeing_an_instance_frees_the_fmu_states_it_holds() {
+    assert_eq!(
+        step_path::bytes_left_by_free::<ControllerFmu>(3),
+        0,
+        "bytes left on the heap"
+    );
+}

@@ -36,3 +36,12 @@ fn set_do_step_get_cycles_do_not_allocate() {
         );
     }
 }
+
+#[test]
+fn freeing_an_instance_frees_the_fmu_states_it_holds() {
+    assert_eq!(
+        step_path::bytes_left_by_free::<PlantFmu>(3),
+        0,
+        "bytes left on the heap"
+    );
+}

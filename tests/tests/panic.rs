@@ -91,3 +91,51 @@ fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
         logged("panic-init")
     );
 }
+
+/// The library silences its own panic hook: a panic reaches the host as a status and a
+/// log line, never as text on the host's stderr. Checked in a child process (this test
+/// binary run again for this test alone), whose stderr the parent reads.
+#[test]
+fn a_panic_prints_nothing_on_the_hosts_stderr() {
+    const CHILD: &str = "CRANE_PANIC_STDERR_CHILD";
+    if std::env::var_os(CHILD).is_some() {
+        let host = Host::panic_fmu();
+        let c = host.instantiate("panic-stderr");
+        // SAFETY: live instance; one value per array.
+        let status = unsafe {
+            assert_eq!(host.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(host.lib.fmi2EnterInitializationMode(c), OK);
+            assert_eq!(host.lib.fmi2ExitInitializationMode(c), OK);
+            assert_eq!(host.lib.fmi2SetReal(c, &host.vr("trigger"), 1, &1.0), OK);
+            host.lib.fmi2DoStep(c, 0.0, H, 1)
+        };
+        assert_eq!(status, ERROR);
+        println!(
+            "child: doStep gave {status}, logged {:?}",
+            logged("panic-stderr")
+        );
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "a_panic_prints_nothing_on_the_hosts_stderr",
+            "--exact",
+            "--nocapture",
+        ])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "child failed: {stdout}\n{stderr}");
+    assert!(
+        stdout.contains("child: doStep gave") && stdout.contains("internal error (panic)"),
+        "the child's panic did not happen: {stdout}"
+    );
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("test panic"),
+        "the panic reached stderr: {stderr}"
+    );
+}

@@ -3,7 +3,8 @@
 //! `fmi2SetReal(inputs)` → `fmi2DoStep` → `fmi2GetReal(outputs)` cycles on an
 //! initialised instance. The calls go through the generic entry points of
 //! `fmi2_export::ffi`, which a model crate's exported `fmi2SetReal`, `fmi2DoStep` and
-//! `fmi2GetReal` forward to unchanged, with the same arguments.
+//! `fmi2GetReal` forward to unchanged, with the same arguments. [`bytes_left_by_free`]
+//! counts what freeing an instance that still holds FMU states leaves on the heap.
 
 use fmi2_export::Model;
 use fmi2_export::ffi::{self, FMI2_CO_SIMULATION, FMI2_OK, Fmi2CallbackFunctions};
@@ -17,14 +18,24 @@ struct Counting;
 thread_local! {
     /// Allocations made by this thread (the test harness's own threads do not count).
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    /// Bytes this thread holds: allocated minus freed by it.
+    static LIVE: Cell<i64> = const { Cell::new(0) };
 }
 
 fn allocated() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+fn live_bytes() -> i64 {
+    LIVE.with(Cell::get)
+}
+
 fn count() {
     ALLOCATIONS.with(|n| n.set(n.get() + 1));
+}
+
+fn hold(bytes: usize, sign: i64) {
+    LIVE.with(|n| n.set(n.get() + sign * bytes as i64));
 }
 
 // SAFETY: forwards every call unchanged to the system allocator, which upholds the
@@ -33,23 +44,28 @@ fn count() {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         count();
+        hold(layout.size(), 1);
         // SAFETY: same layout contract as our caller's.
         unsafe { System.alloc(layout) }
     }
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
         count();
+        hold(layout.size(), 1);
         // SAFETY: same layout contract as our caller's.
         unsafe { System.alloc_zeroed(layout) }
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        hold(layout.size(), -1);
         // SAFETY: `ptr` came from `System` with this layout.
         unsafe { System.dealloc(ptr, layout) }
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         count();
+        hold(new_size, 1);
+        hold(layout.size(), -1);
         // SAFETY: `ptr` came from `System` with this layout.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -152,4 +168,43 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
         ffi::free_instance::<M>(c);
         (n, y)
     }
+}
+
+/// The heap bytes left behind by instantiating model `M`, initialising it, taking
+/// `states` FMU states and freeing the instance without freeing them (the standard lets
+/// `fmi2FreeInstance` take the states with it): 0 when the instance frees what it holds.
+/// A first instance, freed before counting, sets up the library's registry of instances.
+pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
+    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+    let callbacks = fmi::fmi2::CallbackFunctions::default();
+    let cycle = |states: usize| {
+        // SAFETY: as in `allocations`; `state` receives each new FMU state, which the
+        // instance owns until it is freed.
+        unsafe {
+            let c = ffi::instantiate::<M>(
+                c"bytes-left".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                c"".as_ptr(),
+                (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            drop(std::panic::take_hook());
+            assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+            assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
+            assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);
+            for _ in 0..states {
+                let mut state = std::ptr::null_mut();
+                assert_eq!(ffi::get_fmu_state::<M>(c, &mut state), FMI2_OK);
+                assert!(!state.is_null());
+            }
+            ffi::free_instance::<M>(c);
+        }
+    };
+    cycle(0);
+    let before = live_bytes();
+    cycle(states);
+    live_bytes() - before
 }
