@@ -65,6 +65,12 @@ def main():
         f"| {len(unviable)} | {100 * score:.1f} % of {judged} non-equivalent |",
         "",
     ]
+    files = sorted({m.split(":")[0] for m in caught + timeout + missed + unviable})
+    report += ["| file | caught (and timeouts) | missed | unviable |", "|---|---|---|---|"]
+    for f in files:
+        n = lambda ms: sum(m.startswith(f + ":") for m in ms)  # noqa: E731
+        report.append(f"| `{f}` | {n(caught) + n(timeout)} | {n(missed)} | {n(unviable)} |")
+    report.append("")
     if missed:
         report += ["Missed:", ""]
         report += [
@@ -74,7 +80,7 @@ def main():
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(report))
     print(f"{crate}: {100 * score:.1f} % of {judged} non-equivalent mutants caught; "
-          f"{len(open_)} missed and not argued; wrote {path.relative_to(ROOT)}")
+          f"{len(open_)} missed and not argued; wrote {path}")
     return 1 if open_ else 0
 
 

@@ -3,8 +3,10 @@ steps) through every master of the project, measured side by side in one run:
 
 - core runner: `crane::runner::run`, no FMI (Rust, `bench-closed-loop core`);
 - native master over the two .fmu files (`crane_fmu_tests::closed_loop_with`, FMUs
-  imported once; `bench-closed-loop native`), and the same with the import (unpack,
-  XML) in every run (`bench-closed-loop native-import`);
+  imported once; `bench-closed-loop native`), the same with the import (unpack,
+  XML) in every run (`bench-closed-loop native-import`), and one point of the batch
+  mode (`bench-closed-loop batch`: instantiate, set the point's values, run, free,
+  metrics);
 - the fmpy Gauss–Seidel master `crane_master.py` (FMUs extracted in every run);
 - fmpy's SSP run of `target/fmu/crane.ssp` (`ssp_run.py`, a Jacobi master).
 
@@ -47,6 +49,7 @@ MASTERS = [
     ("core runner (`crane::runner`, no FMI)", lambda: rust("core")),
     ("native master, FMUs imported once", lambda: rust("native")),
     ("native master, import in every run", lambda: rust("native-import")),
+    ("native master, one batch point (`crane-batch`)", lambda: rust("batch")),
     ("fmpy Gauss–Seidel master (`crane_master.py`)", lambda: timed(run_gauss_seidel)),
     ("fmpy SSP run (`ssp_run.py`, `crane.ssp`)", lambda: timed(run_ssp)),
 ]

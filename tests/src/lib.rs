@@ -4,6 +4,7 @@
 //! plant's parameters, and couples the two by Gauss–Seidel (controller first) or Jacobi,
 //! the same two couplings as `crane::runner`.
 
+pub mod batch;
 pub mod c_floor;
 pub mod fuzz;
 pub mod host;
@@ -99,6 +100,16 @@ fn initialise(instance: &mut InstanceCS, t_end: Option<f64>) -> Result<(), Strin
     Ok(())
 }
 
+/// The controller FMU's `law` code and `epsilon` of `method`.
+pub fn law_and_epsilon(method: Method) -> (i32, f64) {
+    match method {
+        Method::ProposedPrinted => (1, 0.1),
+        Method::ProposedReproduced => (1, 4.0),
+        Method::Wu => (2, 0.1),
+        Method::Lei => (3, 0.1),
+    }
+}
+
 /// Sets the plant parameters of `case` and the controller parameters of `method` in
 /// the freshly instantiated FMUs.
 fn configure(
@@ -125,12 +136,7 @@ fn configure(
         "disturbance",
         plant.set_integer(&[vr(plant_fmu, "disturbance")], &[disturbance]),
     )?;
-    let (law, epsilon) = match method {
-        Method::ProposedPrinted => (1, 0.1),
-        Method::ProposedReproduced => (1, 4.0),
-        Method::Wu => (2, 0.1),
-        Method::Lei => (3, 0.1),
-    };
+    let (law, epsilon) = law_and_epsilon(method);
     check(
         "law",
         controller.set_integer(&[vr(controller_fmu, "law")], &[law]),
@@ -162,11 +168,19 @@ pub struct Fmus {
 }
 
 impl Fmus {
-    /// Imports both from [`fmu_dir`].
+    /// Imports both from [`fmu_dir`] (checked current with the sources).
     pub fn import() -> Self {
         Self {
             plant: import("fmu_plant"),
             controller: import("fmu_controller"),
+        }
+    }
+
+    /// Imports `fmu_plant.fmu` and `fmu_controller.fmu` from `dir` as they are.
+    pub fn import_from(dir: &std::path::Path) -> Self {
+        Self {
+            plant: import_from(dir, "fmu_plant"),
+            controller: import_from(dir, "fmu_controller"),
         }
     }
 }

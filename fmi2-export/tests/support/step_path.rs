@@ -90,32 +90,28 @@ fn real(v: Value) -> f64 {
     }
 }
 
-/// The heap allocations of `cycles` set → step (1 ms) → get cycles of model `M` after
-/// setting `parameters` (Real or Integer, by name) and initialisation (which may
-/// allocate), with the inputs `drive(k, outputs of step k − 1)`; and the last outputs.
-pub fn allocations<M: Model, const I: usize, const O: usize>(
+/// A new instance of model `M`, `parameters` (Real or Integer, by name) set, initialised
+/// at t = 0 (which may allocate); `callbacks` must outlive it.
+///
+/// # Safety
+///
+/// Free the result once with `ffi::free_instance::<M>`.
+unsafe fn initialised<M: Model>(
     parameters: &[(String, Value)],
-    inputs: [&str; I],
-    outputs: [&str; O],
-    cycles: usize,
-    drive: impl Fn(usize, &[f64; O]) -> [f64; I],
-) -> (u64, [f64; O]) {
+    callbacks: &fmi::fmi2::CallbackFunctions,
+) -> ffi::Fmi2Component {
     let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
-    // The `fmi` importer's callbacks (its C logger): the same `#[repr(C)]` struct as
-    // ours, checked field by field in tests/tests/abi.rs.
-    let callbacks = fmi::fmi2::CallbackFunctions::default();
-    let (inputs, outputs) = (inputs.map(vr::<M>), outputs.map(vr::<M>));
-    let h = 1e-3;
     // SAFETY: every pointer passed is valid for its call (NUL-terminated strings, the
-    // callbacks struct and arrays of the stated lengths, alive across the calls); `c`
-    // is the live component `instantiate` returned, freed once at the end.
+    // callbacks struct, the caller keeps alive, with the layout of ours: the `fmi`
+    // importer's, checked field by field in tests/tests/abi.rs); `c` is the live
+    // component `instantiate` returned.
     unsafe {
         let c = ffi::instantiate::<M>(
-            c"no-alloc".as_ptr(),
+            c"step-path".as_ptr(),
             FMI2_CO_SIMULATION,
             guid.as_ptr(),
             c"".as_ptr(),
-            (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
+            (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
             0,
             0,
         );
@@ -139,6 +135,26 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
         assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
         assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
         assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);
+        c
+    }
+}
+
+/// The heap allocations of `cycles` set → step (1 ms) → get cycles of model `M` after
+/// setting `parameters` and initialisation, with the inputs `drive(k, outputs of step
+/// k − 1)`; and the last outputs.
+pub fn allocations<M: Model, const I: usize, const O: usize>(
+    parameters: &[(String, Value)],
+    inputs: [&str; I],
+    outputs: [&str; O],
+    cycles: usize,
+    drive: impl Fn(usize, &[f64; O]) -> [f64; I],
+) -> (u64, [f64; O]) {
+    let callbacks = fmi::fmi2::CallbackFunctions::default();
+    let (inputs, outputs) = (inputs.map(vr::<M>), outputs.map(vr::<M>));
+    let h = 1e-3;
+    // SAFETY: `c` is live until the free at the end; the arrays hold `I` and `O` values.
+    unsafe {
+        let c = initialised::<M>(parameters, &callbacks);
         let mut y = [0.0; O];
         let before = allocated();
         for k in 0..cycles {
@@ -175,26 +191,12 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
 /// `fmi2FreeInstance` take the states with it): 0 when the instance frees what it holds.
 /// A first instance, freed before counting, sets up the library's registry of instances.
 pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
-    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
     let callbacks = fmi::fmi2::CallbackFunctions::default();
     let cycle = |states: usize| {
-        // SAFETY: as in `allocations`; `state` receives each new FMU state, which the
-        // instance owns until it is freed.
+        // SAFETY: `c` is live until the free; `state` receives each new FMU state, which
+        // the instance owns until it is freed.
         unsafe {
-            let c = ffi::instantiate::<M>(
-                c"bytes-left".as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                c"".as_ptr(),
-                (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
-                0,
-                0,
-            );
-            assert!(!c.is_null());
-            drop(std::panic::take_hook());
-            assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-            assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
-            assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);
+            let c = initialised::<M>(&[], &callbacks);
             for _ in 0..states {
                 let mut state = std::ptr::null_mut();
                 assert_eq!(ffi::get_fmu_state::<M>(c, &mut state), FMI2_OK);

@@ -10,11 +10,15 @@
 //!   imported once before timing (each run instantiates, initialises, steps and frees
 //!   both);
 //! - `native-import`: `crane_fmu_tests::closed_loop`, which also imports (unpacks and
-//!   reads) both `.fmu` files in each run.
+//!   reads) both `.fmu` files in each run;
+//! - `batch`: one point of `crane_fmu_tests::batch` (the same case and law by its
+//!   parameter values, instantiated, set, run, freed, its metrics computed), FMUs
+//!   imported once.
 
 use crane::paper::{Case, H, Method, STEPS};
 use crane::plant::Plant;
 use crane::runner::{Coupling, run};
+use crane_fmu_tests::batch::{Batch, Settings};
 use crane_fmu_tests::{Fmus, closed_loop, closed_loop_with};
 use std::hint::black_box;
 use std::time::Instant;
@@ -30,7 +34,7 @@ fn core() {
 }
 
 fn parse(args: &[String]) -> Result<(String, usize), String> {
-    let usage = "usage: bench-closed-loop <core|native|native-import> [--reps N]";
+    let usage = "usage: bench-closed-loop <core|native|native-import|batch> [--reps N]";
     match args {
         [mode] => Ok((mode.clone(), 10)),
         [mode, flag, n] if flag == "--reps" => {
@@ -50,7 +54,14 @@ fn main() {
         eprintln!("{e}");
         std::process::exit(2)
     });
-    let fmus = (mode == "native").then(Fmus::import);
+    let fmus = (mode == "native" || mode == "batch").then(Fmus::import);
+    let keys = ["plant.m", "plant.L", "controller.law", "controller.epsilon"].map(String::from);
+    let batch = fmus
+        .as_ref()
+        .map(|f| Batch::new(f, &keys).expect("batch columns"));
+    let point = batch
+        .as_ref()
+        .map(|b| b.parse(&["8", "1.2", "1", "4"]).expect("nominal point"));
     let once: Box<dyn Fn()> = match mode.as_str() {
         "core" => Box::new(core),
         "native" => Box::new(|| {
@@ -60,8 +71,17 @@ fn main() {
         "native-import" => Box::new(|| {
             black_box(closed_loop(CASE, METHOD, COUPLING, H, STEPS).expect("native"));
         }),
+        "batch" => Box::new(|| {
+            let (batch, point) = (
+                batch.as_ref().expect("batch"),
+                point.as_ref().expect("point"),
+            );
+            let row = batch.run("bench", point, &Settings::DEFAULT);
+            assert!(row.error.is_none(), "{row:?}");
+            black_box(row);
+        }),
         other => {
-            eprintln!("unknown mode {other:?}: core, native, native-import");
+            eprintln!("unknown mode {other:?}: core, native, native-import, batch");
             std::process::exit(2)
         }
     };

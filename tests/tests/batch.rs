@@ -1,0 +1,182 @@
+//! Batch mode of the native master (`crane_fmu_tests::batch`, `crane-batch`): the paper's
+//! 16 case × law runs give the reference runner's metrics exactly, bad tables are refused
+//! before anything runs with every problem named, and a failing point keeps its row.
+
+use crane::paper::{Case, Method};
+use crane::plant::DisturbanceModel;
+use crane::runner::Coupling;
+use crane_fmu_tests::batch::{Batch, Settings};
+use crane_fmu_tests::{Fmus, law_and_epsilon};
+
+const KEYS: [&str; 5] = [
+    "plant.m",
+    "plant.L",
+    "plant.disturbance",
+    "controller.law",
+    "controller.epsilon",
+];
+
+fn keys() -> Vec<String> {
+    KEYS.map(String::from).to_vec()
+}
+
+#[test]
+fn the_paper_cases_give_the_reference_runners_metrics_exactly() {
+    let fmus = Fmus::import();
+    let batch = Batch::new(&fmus, &keys()).unwrap();
+    let mut compared = 0;
+    for case in Case::ALL {
+        for method in Method::ALL {
+            let p = case.plant();
+            let (law, epsilon) = law_and_epsilon(method);
+            let disturbance = match p.disturbance {
+                DisturbanceModel::None => "none",
+                DisturbanceModel::Paper => "paper",
+            };
+            let fields = [
+                p.params.payload_mass.to_string(),
+                p.params.cable_length.to_string(),
+                disturbance.to_string(),
+                law.to_string(),
+                epsilon.to_string(),
+            ];
+            let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
+            let values = batch.parse(&fields).unwrap();
+            let settings = Settings {
+                band: case.band(),
+                ..Settings::DEFAULT
+            };
+            let row = batch.run(
+                &format!("{}-{}", case.name(), method.name()),
+                &values,
+                &settings,
+            );
+            let reference = crane::paper::simulate(case, method, Coupling::GaussSeidel)
+                .unwrap()
+                .metrics;
+            let what = format!("{} / {}", case.name(), method.name());
+            assert_eq!(row.error, None, "{what}");
+            assert!(!row.diverged, "{what}");
+            assert_eq!(row.t_s, reference.settling_time, "{what}: t_s");
+            assert_eq!(
+                row.m_p.to_bits(),
+                reference.overshoot.to_bits(),
+                "{what}: M_p"
+            );
+            assert_eq!(
+                row.theta_max_deg.to_bits(),
+                reference.theta_max_deg.to_bits(),
+                "{what}: theta_max"
+            );
+            assert_eq!(
+                row.e_ss.to_bits(),
+                reference.steady_state_error.to_bits(),
+                "{what}: E_ss"
+            );
+            assert!(
+                row.f_rest_rms.is_finite() && row.f_rest_pp >= 0.0,
+                "{what}: {row:?}"
+            );
+            compared += 1;
+        }
+    }
+    println!("batch: {compared} case × law runs equal the reference runner's metrics bit for bit");
+    assert_eq!(compared, 16);
+}
+
+#[test]
+fn unknown_keys_and_bad_values_are_refused_with_every_problem_named() {
+    let fmus = Fmus::import();
+    let e = Batch::new(
+        &fmus,
+        &["plant.mass", "crane.m", "controller.F", "L"].map(String::from),
+    )
+    .unwrap_err();
+    for expected in [
+        "plant.mass: plant has no variable \"mass\"; its parameters: M, m, L",
+        "crane.m: no FMU \"crane\" (plant, controller)",
+        "controller.F: F is not a parameter",
+        "L: not <fmu>.<variable>",
+    ] {
+        assert!(e.contains(expected), "{e}\nshould say {expected}");
+    }
+    let batch = Batch::new(&fmus, &keys()).unwrap();
+    let e = batch.parse(&["8", "x", "drag", "wu", "0.1"]).unwrap_err();
+    assert!(e.contains("plant.L = \"x\": not a number"), "{e}");
+    assert!(
+        e.contains("plant.disturbance = \"drag\": not an integer or an item: 1 = none, 2 = paper"),
+        "{e}"
+    );
+    assert!(
+        batch
+            .parse(&["8", "1.2"])
+            .unwrap_err()
+            .contains("2 values for 5 columns")
+    );
+    // Out of range: refused by the FMU itself, its line naming the variable and range.
+    let values = batch.parse(&["-1", "1.2", "none", "wu", "0.1"]).unwrap();
+    let e = batch.check("range", &values).unwrap_err();
+    assert!(e.contains("m = -1") && e.contains("allowed"), "{e}");
+}
+
+#[test]
+fn a_point_that_fails_keeps_its_row_with_the_reason() {
+    let fmus = Fmus::import();
+    let batch = Batch::new(&fmus, &keys()).unwrap();
+    // A negative ϵ makes the trajectory ask for more than 20 kN at once.
+    let values = batch.parse(&["8", "1.2", "none", "tde_smc", "-5"]).unwrap();
+    let row = batch.run("fails", &values, &Settings::DEFAULT);
+    assert!(row.diverged, "{row:?}");
+    assert_eq!(row.t_s, None);
+    let e = row.error.unwrap();
+    assert!(e.starts_with("diverged at t = 0 s"), "{e}");
+}
+
+#[test]
+fn the_binary_checks_every_point_before_it_runs_any() {
+    let dir = std::env::temp_dir().join(format!("crane-batch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (points, out) = (dir.join("points.csv"), dir.join("out.csv"));
+    let bin = env!("CARGO_BIN_EXE_crane-batch");
+    std::fs::write(&points, "plant.m,controller.law\n8,wu\n-1,lei\n2,7\n").unwrap();
+    let run = std::process::Command::new(bin)
+        .arg(&points)
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(
+        stderr.contains("2 of 3 points refused, nothing ran"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("point 2 (-1,lei)") && stderr.contains("point 3 (2,7)"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "no output for a refused table");
+    std::fs::write(&points, "plant.m,controller.law\n8,wu\n2,lei\n").unwrap();
+    let run = std::process::Command::new(bin)
+        .arg(&points)
+        .arg(&out)
+        .args(["--stop-time", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "plant.m,controller.law,t_s,M_p,theta_max_deg,E_ss,F_rest_rms,F_rest_pp,diverged,error"
+    );
+    assert_eq!(lines.len(), 3, "{text}");
+    assert!(
+        lines[1].starts_with("8,wu,") && lines[2].starts_with("2,lei,"),
+        "{text}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
