@@ -40,6 +40,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 crates=("$@")
+# The commit the mutants are made from (the working tree's changes, if any, come along).
+MUTANTS_COMMIT="$(git log -1 --format=%h)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
+export MUTANTS_COMMIT
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi2-export fmu-plant fmu-controller)
 
 # Compares the shipped target/fmu with a fresh packing: a mutant's scratch tree has no build.

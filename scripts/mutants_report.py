@@ -3,8 +3,9 @@ when and on what it ran, the counts, the score, and every missed mutant with its
 argument from docs/testing/equivalent.txt, or NOT ARGUED. The score counts a missed mutant
 argued there as equivalent out of the total; any other missed mutant counts against it.
 
-docs/testing/equivalent.txt holds one line per argued mutant: its name without the line
-and column ("crane/src/plant.rs: replace + with - in State::advanced"), a tab, the
+docs/testing/equivalent.txt holds one line per argued mutant: its name, with or without
+the line and column ("crane/src/plant.rs: replace + with - in State::advanced": every
+mutant of that description; with them: that one only), a tab, the
 argument: why it is equivalent, or "killed by <test>" for a mutant that a test outside
 the judge kills (a black-box test of the packed FMU, run by scripts/hand-mutants.sh),
 which counts as caught. Exits 1 if a missed mutant is not argued.
@@ -14,6 +15,8 @@ Usage: python3 scripts/mutants_report.py CRATE OUT_DIR SCOPE REPORT
 """
 
 import datetime
+import json
+import os
 import re
 import subprocess
 import sys
@@ -40,7 +43,9 @@ def main():
             argued[name.strip()] = why.strip()
     caught, missed = lines(out / "caught.txt"), lines(out / "missed.txt")
     timeout, unviable = lines(out / "timeout.txt"), lines(out / "unviable.txt")
-    why = {m: argued.get(without_position(m)) for m in missed}
+    # A line naming the position argues that mutant alone; one without, every mutant of
+    # that description (in that file and function).
+    why = {m: argued.get(m, argued.get(without_position(m))) for m in missed}
     elsewhere = [m for m in missed if (why[m] or "").startswith("killed by")]
     equivalent = [m for m in missed if why[m] and m not in elsewhere]
     open_ = [m for m in missed if not why[m]]
@@ -48,14 +53,20 @@ def main():
     judged = len(caught) + len(timeout) + len(missed) - len(equivalent)
     killed = len(caught) + len(timeout) + len(elsewhere)
     score = killed / judged if judged else float("nan")
-    commit = subprocess.run(
-        ["git", "log", "-1", "--format=%h %s"], cwd=ROOT, capture_output=True, text=True
-    ).stdout.strip()[:100]
-    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    # The commit the run started from (scripts/mutants.sh passes it), and when it ended.
+    commit = os.environ.get("MUTANTS_COMMIT") or subprocess.run(
+        ["git", "log", "-1", "--format=%h"], cwd=ROOT, capture_output=True, text=True
+    ).stdout.strip()
+    try:
+        ended = json.loads((out / "outcomes.json").read_text())["end_time"]
+        now = ended[:16].replace("T", " ") + " UTC"
+    except (OSError, KeyError, ValueError):
+        now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     report = [
         f"# Mutation testing: {crate}",
         "",
-        f"Written by `scripts/mutants.sh` ({scope}) on {now}, at `{commit}`.",
+        f"Written by `scripts/mutants.sh` ({scope}); the run ended {now}, on the tree of "
+        f"`{commit}`.",
         "",
         "| mutants | caught | timeouts | missed | of them killed elsewhere | of them equivalent "
         "| unviable | score |",

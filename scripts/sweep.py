@@ -280,7 +280,10 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir):
                 print("\ninterrupted: the finished rows are kept; rerun to go on", file=sys.stderr)
                 merge(home, pts)
                 raise
-            print(file=sys.stderr)
+            elapsed = time.monotonic() - started
+            print(f"\nran {len(todo)} points in {elapsed:.2f} s "
+                  f"({len(todo) / elapsed:.1f} points/s, from submission to the last row)",
+                  file=sys.stderr)
     rows = merge(home, pts)
     sweep_report.write(home, spec, rows)
     print(f"wrote {home / 'results.parquet'} ({len(rows)} rows) and {home / 'report.md'}",

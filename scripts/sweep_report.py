@@ -51,6 +51,8 @@ def write(home, spec, rows):
                     for i, x in enumerate(xs):
                         if any(r["diverged"] for r in sel if r[x_key] == x and r[y_key] == y):
                             ax.text(i, j, "×", ha="center", va="center", color="red")
+                        elif math.isnan(grid[j][i]):
+                            ax.text(i, j, "–", ha="center", va="center", color="grey")
                 fig.colorbar(im, ax=ax, shrink=0.8)
             fig.suptitle(label, fontsize=10)
             fig.tight_layout()
@@ -59,7 +61,8 @@ def write(home, spec, rows):
             fig.savefig(home / png, dpi=80)
             plt.close(fig)
             lines += [f"## {label}", "", f"![{label}]({png})", "",
-                      "(× marks a cell where a run diverged.)", ""]
+                      "(× marks a cell where a run diverged; – one without a value, e.g. a "
+                      "t_s where the cart never settles in the band.)", ""]
     lines += ["## Worst points", ""]
     params = [k for k in rows[0] if k not in
               ("t_s", "M_p", "theta_max_deg", "E_ss", "F_rest_rms", "F_rest_pp", "diverged",

@@ -313,6 +313,46 @@ mod tests {
     }
 
     #[test]
+    fn the_generator_is_splitmix64_and_unit_never_gives_0() {
+        // SplitMix64's published first outputs from state 0 (Vigna's splitmix64.c, as in
+        // Java's SplittableRandom): the same numbers on every host.
+        let mut n = Noise::new(0);
+        let first = [
+            0xe220_a839_7b1d_cdaf_u64,
+            0x6e78_9e6a_a1b9_65f4,
+            0x06c4_5d18_8009_454f,
+        ];
+        assert_eq!([n.next_u64(), n.next_u64(), n.next_u64()], first);
+        // unit: the top 53 bits, plus one, over 2^53.
+        let mut n = Noise::new(0);
+        let want = ((first[0] >> 11) + 1) as f64 / 9_007_199_254_740_992.0;
+        assert_eq!(n.unit(), want);
+        // The state's two halves restore exactly (high bits set in both).
+        let mut words = Vec::new();
+        Noise::new(0xffff_0000_ffff_0001).save(&mut words);
+        let mut restored = Noise::new(0);
+        restored.restore(&mut words.iter()).unwrap();
+        assert_eq!(restored, Noise::new(0xffff_0000_ffff_0001));
+    }
+
+    #[test]
+    fn a_noiseless_channel_draws_nothing() {
+        // x without noise, θ with: θ's noise is the generator's sequence itself.
+        let params = SensorParams {
+            theta_noise: 1e-3,
+            seed: 5,
+            ..SensorParams::IDEAL
+        };
+        let mut sensors = Sensors::new(params).unwrap();
+        let mut noise = Noise::new(5);
+        for _ in 0..10 {
+            let (x, theta) = sensors.measure(0.25, 0.0);
+            assert_eq!(x, 0.25);
+            assert_eq!(theta, 1e-3 * noise.normal());
+        }
+    }
+
+    #[test]
     fn the_same_seed_gives_the_same_noise_and_the_state_restores() {
         let (mut a, mut b, mut c) = (Noise::new(7), Noise::new(7), Noise::new(8));
         let first: Vec<f64> = (0..5).map(|_| a.normal()).collect();
