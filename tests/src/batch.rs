@@ -470,16 +470,9 @@ fn parse(kind: &Kind, text: &str) -> Result<Value, String> {
 
 /// The row of the samples `(t, x, θ, F)` for target `p_d` and settling `band`.
 fn metrics(samples: &[(f64, f64, f64, f64)], p_d: f64, band: f64) -> Row {
+    let column = |pick: fn(&(f64, f64, f64, f64)) -> f64| samples.iter().map(pick).collect();
     let (t, x, theta): (Vec<f64>, Vec<f64>, Vec<f64>) =
-        samples.iter().map(|s| (s.0, s.1, s.2)).fold(
-            (vec![], vec![], vec![]),
-            |(mut a, mut b, mut c), (t, x, th)| {
-                a.push(t);
-                b.push(x);
-                c.push(th);
-                (a, b, c)
-            },
-        );
+        (column(|s| s.0), column(|s| s.1), column(|s| s.2));
     let end = t.last().copied().unwrap_or(f64::NAN);
     let rest: Vec<f64> = samples
         .iter()
