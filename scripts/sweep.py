@@ -13,6 +13,7 @@ Spec (TOML): `name`, `stop_time` [s], `step` [s], optional `band` (settling band
 with `{ uniform = [low, high] }` or `{ normal = [mean, sd] }`. With `[random]` every grid
 point runs the same N draws (sample i draws from seed S and i alone, so grid points are
 compared on common random numbers). Choices are written by item name ("paper", "wu").
+`chunk` (20) is how many points one task runs: one crane-batch process per chunk.
 
 Results: DIR/<name>/results.parquet, one row per point: the point's parameters under
 their spec keys, `sample` (with [random]), the metrics `t_s` (NaN: never settled),
