@@ -309,6 +309,9 @@ impl<'a> Batch<'a> {
             };
             if let Err(e) = status {
                 problems.push(take_error(name).unwrap_or_else(|| format!("{key}: {e:?}")));
+                // The refusal left the instance in `error`; back to `instantiated`, so that
+                // the next values are judged on their own.
+                let _ = Common::reset(target);
             }
         }
         if problems.is_empty() {

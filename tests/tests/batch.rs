@@ -117,6 +117,10 @@ fn unknown_keys_and_bad_values_are_refused_with_every_problem_named() {
     let values = batch.parse(&["-1", "1.2", "none", "wu", "0.1"]).unwrap();
     let e = batch.check("range", &values).unwrap_err();
     assert!(e.contains("m = -1") && e.contains("allowed"), "{e}");
+    // Two refusals in one FMU: each named in its own words.
+    let values = batch.parse(&["-1", "-2", "none", "wu", "0.1"]).unwrap();
+    let e = batch.check("ranges", &values).unwrap_err();
+    assert!(e.contains("m = -1") && e.contains("L = -2"), "{e}");
 }
 
 #[test]
