@@ -14,6 +14,11 @@ with `{ uniform = [low, high] }` or `{ normal = [mean, sd] }`. With `[random]` e
 point runs the same N draws (sample i draws from seed S and i alone, so grid points are
 compared on common random numbers). Choices are written by item name ("paper", "wu").
 `chunk` (20) is how many points one task runs: one crane-batch process per chunk.
+`[variants.<axis>.<name>]` tables make an axis whose values are bundles of settings (a
+law's parameter set, a sensing scenario): each table holds `<fmu>.<variable>` values and
+optionally `step`; the axis crosses the grid, its column holds the variant's name, and a
+variable a variant does not set stays at the FMU's start value. `description` (text)
+opens the report.
 
 Results: DIR/<name>/results.parquet, one row per point: the point's parameters under
 their spec keys, `sample` (with [random]), the metrics `t_s` (NaN: never settled),
@@ -21,7 +26,7 @@ their spec keys, `sample` (with [random]), the metrics `t_s` (NaN: never settled
 message where a run failed), and `point`, the key of the point: a hash of its values,
 the settings and both FMUs' GUIDs. Finished chunks are kept in DIR/<name>/parts/ as they
 arrive; a rerun (or a run after Ctrl-C) computes only the points not yet there.
-DIR/<name>/report.md holds heatmaps and the worst points.
+DIR/<name>/report.md (or the file of --report) holds heatmaps and the worst points.
 """
 
 import argparse
@@ -48,7 +53,8 @@ from dask.distributed import Client, LocalCluster, as_completed
 import sweep_report
 
 METRICS = ["t_s", "M_p", "theta_max_deg", "E_ss", "F_rest_rms", "F_rest_pp", "diverged", "error"]
-TOP_KEYS = {"name", "stop_time", "step", "band", "grid", "fixed", "random", "chunk"}
+TOP_KEYS = {"name", "description", "stop_time", "step", "band", "grid", "fixed", "random",
+            "chunk", "variants"}
 
 
 class SpecError(Exception):
@@ -97,6 +103,26 @@ def load_spec(path):
                               and all(isinstance(x, (int, float)) for x in pair)):
                 problems.append(f"random {k!r}: {{ uniform = [low, high] }} or "
                                 f"{{ normal = [mean, sd] }} is required")
+    variants = spec.get("variants", {})
+    if not isinstance(variants, dict):
+        problems.append("[variants]: tables [variants.<axis>.<name>] are required")
+        variants = {}
+    for axis, named in variants.items():
+        if not isinstance(named, dict) or not named or not all(
+                isinstance(v, dict) for v in named.values()):
+            problems.append(f"variants {axis!r}: one or more tables "
+                            f"[variants.{axis}.<name>] are required")
+            continue
+        if axis in grid or "." in axis:
+            problems.append(f"variants {axis!r}: an axis name without '.', not a grid key")
+        for name, table in named.items():
+            for k, v in table.items():
+                if k == "step":
+                    if not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 < v <= 1:
+                        problems.append(f"variants {axis}.{name} step = {v!r}: a number in "
+                                        f"(0, 1] is required")
+                elif isinstance(v, (list, dict)):
+                    problems.append(f"variants {axis}.{name} {k!r}: one value is required")
     keys = list(grid) + list(spec.get("fixed", {})) + [
         k for k in (rnd or {}) if k not in ("samples", "seed")]
     for k in {k for k in keys if keys.count(k) > 1}:
@@ -110,11 +136,20 @@ def load_spec(path):
 
 
 def points(spec):
-    """The points of `spec`: a list of {key: value} (and "sample" with [random])."""
+    """The points of `spec`: a list of {key: value}, with each variant axis's name and
+    "step" where a variant sets it, and "sample" with [random]."""
     grid, fixed, rnd = spec["grid"], spec.get("fixed", {}), spec.get("random")
+    variants = spec.get("variants", {})
     out = []
-    for combo in itertools.product(*grid.values()):
-        base = dict(zip(grid, combo)) | fixed
+    bundles = itertools.product(*([(axis, name, table) for name, table in named.items()]
+                                  for axis, named in variants.items()))
+    for combo, chosen in itertools.product(list(itertools.product(*grid.values())),
+                                           list(bundles)):
+        base = dict(zip(grid, combo))
+        for axis, name, table in chosen:
+            base[axis] = name
+            base |= table
+        base |= fixed
         if rnd is None:
             out.append(base)
             continue
@@ -150,8 +185,15 @@ def point_key(p, settings, guids):
 
 
 def table(keys, pts):
+    """The points as crane-batch's CSV: an empty field where a point leaves a key unset."""
     return ",".join(keys) + "\n" + "".join(
-        ",".join(text(p[k]) for k in keys) + "\n" for p in pts)
+        ",".join(text(p[k]) if k in p else "" for k in keys) + "\n" for p in pts)
+
+
+def parameter_keys(spec, pts):
+    """Every `<fmu>.<variable>` key of the points, in the order they first appear."""
+    meta = {"sample", "step", *spec.get("variants", {})}
+    return list(dict.fromkeys(k for p in pts for k in p if k not in meta))
 
 
 def parse_rows(csv_text, n_keys):
@@ -222,17 +264,17 @@ def progress(done, total, started, first):
           file=sys.stderr, flush=True)
 
 
-def sweep(spec_path, out, scheduler, workers, exe, fmu_dir):
+def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
     spec = load_spec(spec_path)
     settings = {"stop_time": float(spec["stop_time"]), "step": float(spec["step"]),
                 "band": float(spec.get("band", 0.05))}
     fmus = [Path(fmu_dir) / "fmu_plant.fmu", Path(fmu_dir) / "fmu_controller.fmu"]
     guids = [guid(f) for f in fmus]
     pts = points(spec)
-    keys = [k for k in pts[0] if k != "sample"]
+    keys = parameter_keys(spec, pts)
     check_points(exe, fmu_dir, keys, pts)
     for p in pts:
-        p["point"] = point_key(p, settings, guids)
+        p["point"] = point_key(p, settings | {"step": p.get("step", settings["step"])}, guids)
     home = Path(out) / spec["name"]
     parts = home / "parts"
     parts.mkdir(parents=True, exist_ok=True)
@@ -243,7 +285,12 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir):
     print(f"{spec['name']}: {len(pts)} points, {len(pts) - len(todo)} done before, "
           f"{len(todo)} to run", file=sys.stderr)
     chunk = spec.get("chunk", 20)
-    chunks = [todo[i:i + chunk] for i in range(0, len(todo), chunk)]
+    # A chunk runs at one step: the points of each step apart.
+    by_step = {}
+    for p in todo:
+        by_step.setdefault(p.get("step", settings["step"]), []).append(p)
+    chunks = [(step, group[i:i + chunk]) for step, group in by_step.items()
+              for i in range(0, len(group), chunk)]
     if chunks:
         with ExitStack() as stack:
             try:
@@ -260,9 +307,10 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir):
             files = [(b, hashlib.sha256(b).hexdigest()[:16]) for b in blobs]
             files = client.scatter(files, broadcast=True)
             futures = {}
-            for c in chunks:
-                f = client.submit(run_chunk, files, keys, [{k: p[k] for k in keys} for p in c],
-                                  settings, pure=False)
+            for step, c in chunks:
+                f = client.submit(run_chunk, files, keys,
+                                  [{k: p[k] for k in keys if k in p} for p in c],
+                                  settings | {"step": float(step)}, pure=False)
                 futures[f] = c
             started, finished = time.monotonic(), len(pts) - len(todo)
             first = finished
@@ -286,15 +334,17 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir):
                   f"({len(todo) / elapsed:.1f} points/s, from submission to the last row)",
                   file=sys.stderr)
     rows = merge(home, pts)
-    sweep_report.write(home, spec, rows)
-    print(f"wrote {home / 'results.parquet'} ({len(rows)} rows) and {home / 'report.md'}",
-          file=sys.stderr)
+    report = Path(report) if report else home / "report.md"
+    sweep_report.write(report, spec, rows)
+    print(f"wrote {home / 'results.parquet'} ({len(rows)} rows) and {report}", file=sys.stderr)
     return rows
 
 
 def arrow_table(records):
-    """`records` as an Arrow table, the metric columns always of their own types."""
-    table = pa.Table.from_pylist(records)
+    """`records` as an Arrow table, every key of any record a column (null where a record
+    lacks it), the metric columns always of their own types."""
+    columns = list(dict.fromkeys(k for r in records for k in r))
+    table = pa.Table.from_pylist([{k: r.get(k) for k in columns} for r in records])
     types = {"t_s": pa.float64(), "M_p": pa.float64(), "theta_max_deg": pa.float64(),
              "E_ss": pa.float64(), "F_rest_rms": pa.float64(), "F_rest_pp": pa.float64(),
              "diverged": pa.bool_(), "error": pa.string(), "point": pa.string()}
@@ -310,8 +360,9 @@ def merge(home, pts):
             by_key[r["point"]] = r
     rows = [by_key[p["point"]] for p in pts if p["point"] in by_key]
     if rows:
-        order = [k for k in rows[0] if k not in METRICS + ["point"]] + METRICS + ["point"]
-        pq.write_table(arrow_table([{k: r[k] for k in order} for r in rows]),
+        names = dict.fromkeys(k for r in rows for k in r)
+        order = [k for k in names if k not in METRICS + ["point"]] + METRICS + ["point"]
+        pq.write_table(arrow_table([{k: r.get(k) for k in order} for r in rows]),
                        home / "results.parquet")
     return rows
 
@@ -324,11 +375,12 @@ def main():
     ap.add_argument("--workers", type=int, help="local worker processes (one per core)")
     ap.add_argument("--batch", required=True, help="the crane-batch binary")
     ap.add_argument("--fmus", required=True, help="folder of fmu_plant.fmu, fmu_controller.fmu")
+    ap.add_argument("--report", help="where the report goes (DIR/<name>/report.md)")
     a = ap.parse_args()
     if a.workers is not None and a.workers < 1:
         sys.exit("--workers: at least 1")
     try:
-        sweep(a.spec, a.out, a.scheduler, a.workers, a.batch, a.fmus)
+        sweep(a.spec, a.out, a.scheduler, a.workers, a.batch, a.fmus, a.report)
     except SpecError as e:
         sys.exit(str(e))
     except KeyboardInterrupt:

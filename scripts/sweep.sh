@@ -9,6 +9,8 @@
 # bindgen needs it) and a venv with Dask and pyarrow (scripts/sweep-requirements.txt);
 # packs the FMUs (scripts/package.sh).
 # Usage: scripts/sweep.sh SPEC.toml [--scheduler ADDRESS] [--out DIR] [--workers N]
+#                        [--report FILE]
+# The shipped study: scripts/sweep.sh studies/robustness.toml --report docs/robustness.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 1 ] || { echo "usage: scripts/sweep.sh SPEC.toml [--scheduler ADDRESS] [--out DIR] [--workers N]" >&2; exit 2; }

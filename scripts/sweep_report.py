@@ -1,6 +1,6 @@
-"""The report of a sweep (scripts/sweep.py): DIR/<name>/report.md with heatmaps (PNG,
-next to it) of each metric over the spec's first two grid axes, one per value of the
-other grid axes, and the worst points. With [random], a cell shows the worst value of its
+"""The report of a sweep (scripts/sweep.py): a markdown file with heatmaps (PNG, in the
+folder of its name) of each metric over the spec's first two grid axes, one per combination of
+the other grid axes and the variant axes, and the worst points. With [random], a cell shows the worst value of its
 samples (the largest; a diverged sample makes the cell diverged)."""
 
 import itertools
@@ -20,9 +20,16 @@ def worst(values):
     return max(finite) if finite else math.nan
 
 
-def write(home, spec, rows):
+def write(report, spec, rows):
+    """Writes `report` (markdown) and its figures into the folder named like it without
+    the suffix (report.md → report/), linked relative to it."""
+    figures = report.with_suffix("")
+    figures.mkdir(parents=True, exist_ok=True)
     axes = list(spec["grid"])
-    lines = [f"# Sweep {spec['name']}", "",
+    lines = [f"# Sweep {spec['name']}", ""]
+    if spec.get("description"):
+        lines += [spec["description"].strip(), ""]
+    lines += [
              f"{len(rows)} points; stop time {spec['stop_time']} s, step {spec['step']} s, "
              f"settling band {100 * spec.get('band', 0.05):g} %. "
              f"Diverged: {sum(r['diverged'] for r in rows)}; with an error message: "
@@ -32,8 +39,9 @@ def write(home, spec, rows):
     if len(axes) >= 2:
         x_key, y_key = axes[0], axes[1]
         xs, ys = spec["grid"][x_key], spec["grid"][y_key]
-        others = axes[2:]
-        for combo in itertools.product(*(spec["grid"][k] for k in others)):
+        values = spec["grid"] | {a: list(v) for a, v in spec.get("variants", {}).items()}
+        others = axes[2:] + list(spec.get("variants", {}))
+        for combo in itertools.product(*(values[k] for k in others)):
             where = dict(zip(others, combo))
             label = ", ".join(f"{k} = {v}" for k, v in where.items()) or "all points"
             sel = [r for r in rows if all(r[k] == v for k, v in where.items())]
@@ -58,15 +66,15 @@ def write(home, spec, rows):
             fig.tight_layout()
             png = "heatmap-" + ("-".join(f"{k}={v}" for k, v in where.items()) or "all") + ".png"
             png = png.replace("/", "_").replace(" ", "_")
-            fig.savefig(home / png, dpi=80)
+            fig.savefig(figures / png, dpi=80)
             plt.close(fig)
-            lines += [f"## {label}", "", f"![{label}]({png})", "",
+            lines += [f"## {label}", "", f"![{label}]({figures.name}/{png})", "",
                       "(× marks a cell where a run diverged; – one without a value, e.g. a "
                       "t_s where the cart never settles in the band.)", ""]
     lines += ["## Worst points", ""]
-    params = [k for k in rows[0] if k not in
-              ("t_s", "M_p", "theta_max_deg", "E_ss", "F_rest_rms", "F_rest_pp", "diverged",
-               "error", "point")] if rows else []
+    # The point's coordinates: grid axes, variant axes, the random draws.
+    params = list(spec["grid"]) + list(spec.get("variants", {})) + [
+        k for k in spec.get("random", {}) if k not in ("samples", "seed")]
     for metric, title in [("E_ss", "final error"), ("F_rest_rms", "rest force RMS"),
                           ("theta_max_deg", "θ_max")]:
         ranked = sorted((r for r in rows if not r["diverged"]),
@@ -83,4 +91,4 @@ def write(home, spec, rows):
         lines += ["| " + " | ".join(str(r[k]) for k in params) + f" | {r['error']} |"
                   for r in failed[:20]]
         lines.append("")
-    (home / "report.md").write_text("\n".join(lines))
+    report.write_text("\n".join(lines))

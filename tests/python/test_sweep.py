@@ -242,3 +242,58 @@ def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_completes(tmp_path):
     again = run_sweep(spec, tmp_path / "out", "--workers", "2")
     assert f"40 points, {len(kept)} done before, {40 - len(kept)} to run" in again.stderr, again.stderr
     assert len(results(tmp_path / "out", "long")) == 40
+
+
+def test_variant_axes_match_the_deployment_study_bit_for_bit(tmp_path):
+    """The shipped study's axes (studies/robustness.toml: laws and sensing scenarios as
+    bundles of values, R3 at its own step) at the nominal load: the deployable set's rows
+    and every law's R0 rows equal docs/deployment/map.csv, which crane::deployment wrote
+    without any FMU."""
+    import csv
+    import tomllib
+    study = tomllib.loads((ROOT / "studies" / "robustness.toml").read_text())
+    study["name"] = "nominal-load"
+    study["grid"] = {"plant.m": [8], "plant.L": [1.2]}
+    study["chunk"] = 3
+    spec = tmp_path / "study.toml"
+    spec.write_text(to_toml(study))
+    run_sweep(spec, tmp_path / "out", "--workers", "2")
+    rows = results(tmp_path / "out", "nominal-load")
+    assert len(rows) == 12
+    # A variable a variant does not set is null there, and stays at the FMU's start value.
+    assert {r["controller.law"] for r in rows} == {None, "wu"}
+    names = {"deployable": "deployable", "paper": "paper (ϵ = 4)", "wu": "Wu et al."}
+    reference = {(r["scenario"], r["controller"]): r
+                 for r in csv.DictReader((ROOT / "docs" / "deployment" / "map.csv").open())
+                 if float(r["m"]) == 8 and float(r["L"]) == 1.2}
+    compared = 0
+    for r in rows:
+        if r["law"] != "deployable" and r["scenario"] != "R0":
+            continue
+        e = reference[(r["scenario"], names[r["law"]])]
+        for ours, theirs in [("theta_max_deg", "theta_max_deg"), ("E_ss", "final_error"),
+                             ("F_rest_rms", "rest_rms"), ("F_rest_pp", "rest_pp")]:
+            assert r[ours] == float(e[theirs]), (r["law"], r["scenario"], ours)
+        settled = float(e["t_s"]) if e["t_s"] else None
+        assert (None if r["t_s"] != r["t_s"] else r["t_s"]) == settled, (r["law"], r["scenario"])
+        compared += 1
+    assert compared == 6
+    report = (tmp_path / "out" / "nominal-load" / "report.md").read_text()
+    assert "law = deployable, scenario = R3" in report
+
+
+def to_toml(spec):
+    """A spec back as TOML (strings, numbers and one level of tables are enough here)."""
+    def value(v):
+        return f'"""{v}"""' if isinstance(v, str) and "\n" in v else (
+            f'"{v}"' if isinstance(v, str) else repr(v) if not isinstance(v, list)
+            else "[" + ", ".join(value(x) for x in v) + "]")
+    lines = [f"{k} = {value(v)}" for k, v in spec.items() if not isinstance(v, dict)]
+    for k, v in spec.items():
+        if isinstance(v, dict) and k != "variants":
+            lines += [f"[{k}]"] + [f'"{kk}" = {value(vv)}' for kk, vv in v.items()]
+    for axis, named in spec.get("variants", {}).items():
+        for name, table in named.items():
+            lines += [f"[variants.{axis}.{name}]"] + [
+                (f'"{kk}"' if "." in kk else kk) + f" = {value(vv)}" for kk, vv in table.items()]
+    return "\n".join(lines) + "\n"

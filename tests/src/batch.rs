@@ -18,7 +18,8 @@
 //!
 //! Values: a number for Real and Integer variables, `true`/`false` (or 1/0) for Boolean
 //! ones, and for a choice parameter (an Integer whose description lists
-//! `1 = name: …; 2 = name: …`) its code or its item name.
+//! `1 = name: …; 2 = name: …`) its code or its item name; an empty field leaves the
+//! variable at the FMU's start value.
 
 use crate::{Fmus, check, vr};
 use fmi::fmi2::import::Fmi2Import;
@@ -216,8 +217,8 @@ impl<'a> Batch<'a> {
         })
     }
 
-    /// The values of one row of text fields, one per key.
-    pub fn parse(&self, fields: &[&str]) -> Result<Vec<Value>, String> {
+    /// The values of one row of text fields, one per key (`None`: empty, not set).
+    pub fn parse(&self, fields: &[&str]) -> Result<Vec<Option<Value>>, String> {
         if fields.len() != self.columns.len() {
             return Err(format!(
                 "{} values for {} columns ({})",
@@ -227,17 +228,20 @@ impl<'a> Batch<'a> {
             ));
         }
         let mut problems = Vec::new();
-        let values: Vec<Value> = self
+        let values: Vec<Option<Value>> = self
             .columns
             .iter()
             .zip(&self.keys)
             .zip(fields)
-            .filter_map(|((c, key), text)| match parse(&c.kind, text.trim()) {
-                Ok(v) => Some(v),
-                Err(allowed) => {
-                    problems.push(format!("{key} = {text:?}: {allowed}"));
-                    None
-                }
+            .filter_map(|((c, key), text)| match text.trim() {
+                "" => Some(None),
+                text => match parse(&c.kind, text) {
+                    Ok(v) => Some(Some(v)),
+                    Err(allowed) => {
+                        problems.push(format!("{key} = {text:?}: {allowed}"));
+                        None
+                    }
+                },
             })
             .collect();
         if problems.is_empty() {
@@ -249,7 +253,7 @@ impl<'a> Batch<'a> {
 
     /// Whether the FMUs take `values`: both instantiated, the values set, freed. The
     /// error is every refusal, each as the FMU logged it (name and allowed range).
-    pub fn check(&self, tag: &str, values: &[Value]) -> Result<(), String> {
+    pub fn check(&self, tag: &str, values: &[Option<Value>]) -> Result<(), String> {
         let (plant, controller) = self.configured(tag, values)?;
         drop((plant, controller));
         Ok(())
@@ -257,7 +261,7 @@ impl<'a> Batch<'a> {
 
     /// Runs one point (its values as [`Batch::parse`] gave them) under `settings`;
     /// `tag` names its instances (unique among concurrent points of one process).
-    pub fn run(&self, tag: &str, values: &[Value], settings: &Settings) -> Row {
+    pub fn run(&self, tag: &str, values: &[Option<Value>], settings: &Settings) -> Row {
         let mut row = Row::default();
         let outcome = self
             .configured(tag, values)
@@ -285,7 +289,11 @@ impl<'a> Batch<'a> {
     }
 
     /// Both FMUs instantiated as `plant-<tag>`, `controller-<tag>` with `values` set.
-    fn configured(&self, tag: &str, values: &[Value]) -> Result<(InstanceCS, InstanceCS), String> {
+    fn configured(
+        &self,
+        tag: &str,
+        values: &[Option<Value>],
+    ) -> Result<(InstanceCS, InstanceCS), String> {
         let names = [format!("plant-{tag}"), format!("controller-{tag}")];
         let instance = |fmu: &Fmi2Import, name: &str| {
             check(
@@ -297,6 +305,7 @@ impl<'a> Batch<'a> {
         let mut controller = instance(&self.fmus.controller, &names[1])?;
         let mut problems = Vec::new();
         for ((c, key), value) in self.columns.iter().zip(&self.keys).zip(values) {
+            let Some(value) = value else { continue };
             let (target, name) = if c.plant {
                 (&mut plant, &names[0])
             } else {
