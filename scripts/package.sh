@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds both FMUs (profile `ship`: release with fat LTO) as portable Linux libraries and
 # packs them: target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu
-# (modelDescription.xml, binaries/linux64/<id>.so, documentation/index.html), and the
+# (modelDescription.xml, model.png, binaries/linux64/<id>.so, documentation/index.html with
+# the model's equations, the closed loop, the variables and the reproduction, generated
+# from the same tables; modelDescription/src/page.rs), and the
 # closed loop target/fmu/crane.ssp (with the variant Deployable.ssd). Packing twice gives byte-identical files. Also packs
 # the test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
 #

@@ -4,13 +4,15 @@
 # (warnings are errors), a build of the benchmarks, packing both FMUs, the Rust tests
 # (cargo test, including the black-box tests that load the .fmu files through the fmi
 # importer: conformance suite, fuzzer, panic safety, concurrency, the glibc floor),
-# valgrind memcheck over both FMUs (scripts/valgrind.sh), the FMUs in a Debian 11 userland
+# the FMUs' documentation pages and the main job's report rendered in Chromium
+# (scripts/check-docs.sh), valgrind memcheck over both FMUs (scripts/valgrind.sh), the FMUs in a Debian 11 userland
 # (scripts/check-old-glibc.sh), the FMI cross-check tree (scripts/cross-check.sh), the
 # mutation-testing setup (scripts/mutants.sh --list, which installs the pinned
 # cargo-mutants) and the Python tests (pytest with fmpy, libcosim, Ecos and fmutool).
 # Installs what a fresh
 # machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
-# crate), valgrind, debootstrap and a venv with the pinned requirements.
+# crate), valgrind, debootstrap, chromium (and nodejs/npm if absent; check-docs.sh) and a
+# venv with the pinned requirements.
 # Ends with one line: "tests: N passed, M failed".
 # Usage: scripts/test.sh
 set -euo pipefail
@@ -55,6 +57,9 @@ cargo bench --workspace --no-run
 step "package the FMUs (portable; the main job built them), write the reference runner's results"
 scripts/package.sh
 cargo run --quiet --release -p crane --bin reference -- target/reference
+
+step "the documentation in a real browser: both FMUs' pages and the main job's report (Chromium)"
+scripts/check-docs.sh target/main-job
 
 step "HIL latency, briefly (10^4 steps through both FMUs' C ABI)"
 cargo run --quiet --release -p crane-fmu-tests --bin hil-latency -- --steps 10000

@@ -85,3 +85,29 @@ fn a_parameter_set_is_refused_with_the_name_of_the_bad_parameter() {
     let e = refused("k", "<ssv:Real value=\"fast\"/>");
     assert!(e.starts_with("k: \"fast\""), "{e}");
 }
+
+#[test]
+fn the_documentation_page_explains_the_law_and_every_code() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let docs = model_description::page::documentation::<ControllerFmu>(dir).unwrap();
+    for number in ["(7)", "(8)", "(10–11)", "(18)", "(23)"] {
+        assert!(
+            docs.html
+                .contains(&format!("<span class=\"eqno\">{number}</span>")),
+            "{number}"
+        );
+    }
+    assert!(
+        docs.html.contains("deployable.ssv"),
+        "the shipped parameter set"
+    );
+    let lost = model_description::page::Documentation {
+        html: docs.html.replace("<li><b>3 = levant</b>", "<li>"),
+        icon: docs.icon,
+    };
+    let e = model_description::page::audit::<ControllerFmu>(&lost).unwrap_err();
+    assert!(
+        e.contains("estimator: no meaning of code 3 (levant)"),
+        "{e}"
+    );
+}

@@ -58,3 +58,33 @@ fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
         }
     }
 }
+
+#[test]
+fn the_documentation_page_explains_the_model_and_is_checked_before_packing() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let docs = model_description::page::documentation::<PlantFmu>(dir).unwrap();
+    for number in ["(1)", "(2)", "§6.4"] {
+        assert!(
+            docs.html
+                .contains(&format!("<span class=\"eqno\">{number}</span>")),
+            "{number}"
+        );
+    }
+    assert!(docs.html.contains("plant.F_applied → controller.F_applied"));
+    assert!(docs.html.contains("rig.ssv"), "the shipped parameter set");
+    // The packer refuses a page that lost a variable or reaches outside itself.
+    let lost = model_description::page::Documentation {
+        html: docs.html.replace("<tr id=\"var-h_max\">", "<tr>"),
+        icon: docs.icon.clone(),
+    };
+    let e = model_description::page::audit::<PlantFmu>(&lost).unwrap_err();
+    assert!(e.contains("no row for the variable h_max"), "{e}");
+    let external = model_description::page::Documentation {
+        html: docs
+            .html
+            .replace("</body>", "<img src=\"https://example.org/a.png\"></body>"),
+        icon: docs.icon,
+    };
+    let e = model_description::page::audit::<PlantFmu>(&external).unwrap_err();
+    assert!(e.contains("external reference"), "{e}");
+}

@@ -1,5 +1,6 @@
 //! Host-side tooling, never linked into an FMU: renders `modelDescription.xml` from a
-//! model's variable table (quick-xml) and packs the `.fmu` (zip).
+//! model's variable table (quick-xml), the documentation page and icon ([`page`]), and
+//! packs the `.fmu` (zip).
 //!
 //! - GUID: [`fmi2_export::guid`], the same function the library calls at
 //!   `fmi2Instantiate`, so XML and binary always agree.
@@ -16,6 +17,9 @@
 //!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.
 
 pub mod elf;
+pub mod page;
+pub mod picture;
+pub mod plot;
 pub mod sources;
 pub mod ssv;
 
@@ -396,51 +400,14 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// `documentation/index.html`: the variable table, for people.
-pub fn documentation<M: Model>() -> String {
-    let info = M::INFO;
-    let defaults = M::default();
-    let escape = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
-    let mut rows = String::new();
-    for v in M::variables() {
-        let start = start(v, &defaults).unwrap_or_default();
-        let unit = unit_of(v).unwrap_or("");
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
-            v.vr,
-            causality(v.causality),
-            variability(v.variability),
-            escape(unit),
-            escape(&start),
-            escape(&v.range()),
-            escape(v.description)
-        ));
-    }
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
-         <h1>{name}</h1>\n<p>{description}</p>\n<p>FMI 2.0 Co-Simulation, model identifier \
-         <code>{id}</code>, GUID <code>{guid}</code>.</p>\n<table border=\"1\">\n\
-         <tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th>\
-         <th>unit</th><th>start</th><th>allowed</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
-        name = escape(info.model_name),
-        description = escape(info.description),
-        id = info.model_identifier,
-        guid = fmi2_export::guid::<M>(),
-    )
-}
-
 /// The command line of the packing binaries (`src/bin/pack_*.rs` of each model crate,
 /// which pass their crate's directory): `<library.so> <out.fmu>`
 /// packs a library that meets the portable floor ([`elf`]); `--any-glibc <library.so>
 /// <out.fmu>` packs one linked against this host's glibc (the benchmarks' comparison
 /// build only); `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
 /// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--check <file.fmu>` fails unless the `.fmu` was packed from
-/// the sources now in the workspace ([`sources`]).
+/// the sources now in the workspace ([`sources`]); `--docs <dir>` writes the FMU's
+/// `documentation/index.html` and `model.png` into `dir` ([`page`]).
 pub fn cli<M: Model>(model_dir: &str) {
     let sets = M::PARAMETER_SETS;
     let model_dir = Path::new(model_dir);
@@ -461,13 +428,18 @@ pub fn cli<M: Model>(model_dir: &str) {
                 std::fs::write(out, text).map_err(|e| format!("cannot write {out}: {e}"))
             }),
         [flag, fmu] if flag == "--check" => sources::check_current(Path::new(fmu), model_dir),
+        [flag, dir] if flag == "--docs" => page::documentation::<M>(model_dir).and_then(|docs| {
+            let dir = Path::new(dir);
+            write_file(&dir.join("documentation/index.html"), docs.html.as_bytes())?;
+            write_file(&dir.join("model.png"), &docs.icon)
+        }),
         [flag, library, out] if flag == "--any-glibc" => {
             pack::<M>(Path::new(library), Path::new(out), model_dir, true)
         }
         [library, out] => pack::<M>(Path::new(library), Path::new(out), model_dir, false),
         _ => Err(
             "usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml> | \
-                  --ssv <name> <out.ssv> | --check <file.fmu>"
+                  --ssv <name> <out.ssv> | --check <file.fmu> | --docs <dir>"
                 .into(),
         ),
     };
@@ -556,14 +528,17 @@ pub fn fmu_bytes<M: Model>(
 ) -> Result<Vec<u8>, String> {
     elf::needs(so).and_then(|needs| needs.check(any_glibc))?;
     let xml = render::<M>()?;
-    let html = documentation::<M>();
+    let docs = page::documentation::<M>(model_dir)?;
+    let license = page::license_text();
     let built_from = sources::digest(model_dir)?;
     let id = M::INFO.model_identifier;
     let binary = format!("binaries/linux64/{id}.so");
-    let entries: [(&str, &[u8]); 4] = [
+    let entries: [(&str, &[u8]); 6] = [
         ("modelDescription.xml", xml.as_bytes()),
+        ("model.png", &docs.icon),
         (&binary, so),
-        ("documentation/index.html", html.as_bytes()),
+        ("documentation/index.html", docs.html.as_bytes()),
+        ("documentation/licenses/license.txt", license.as_bytes()),
         (sources::ENTRY, built_from.as_bytes()),
     ];
     zip_bytes(&entries)

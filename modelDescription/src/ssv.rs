@@ -27,7 +27,7 @@ fn settable<M>(v: &Variable<M>) -> bool {
 
 /// What the description of `v = value` says: the variable's description, and for a
 /// choice the name and meaning of the code.
-fn describe<M>(v: &Variable<M>, value: Value) -> String {
+pub fn describe<M>(v: &Variable<M>, value: Value) -> String {
     match (v.ty, value) {
         (Type::Choice { items, .. }, Value::Integer(code)) => {
             let (name, meaning) = usize::try_from(code - 1)
@@ -41,16 +41,22 @@ fn describe<M>(v: &Variable<M>, value: Value) -> String {
     }
 }
 
-/// The parameter set `name` that turns a fresh instance of `M` into `values`: every
-/// settable parameter whose value in `values` differs from its start value.
-pub fn render<M: Model>(name: &str, description: &str, values: &M) -> Result<String, String> {
+/// Every settable parameter whose value in `values` differs from its start value, with
+/// that value, in table order.
+pub fn changed<M: Model>(values: &M) -> Vec<(&'static Variable<M>, Value)> {
     let defaults = M::default();
-    let changed: Vec<(&Variable<M>, Value)> = M::variables()
+    M::variables()
         .iter()
         .filter(|v| settable(v))
         .map(|v| (v, (v.get)(values)))
         .filter(|(v, value)| *value != (v.get)(&defaults))
-        .collect();
+        .collect()
+}
+
+/// The parameter set `name` that turns a fresh instance of `M` into `values`: every
+/// settable parameter whose value in `values` differs from its start value.
+pub fn render<M: Model>(name: &str, description: &str, values: &M) -> Result<String, String> {
+    let changed = changed(values);
     for (v, value) in &changed {
         v.check(*value).map_err(|e| format!("{}: {e}", v.name))?;
     }

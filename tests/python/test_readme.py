@@ -11,7 +11,7 @@ from fmpy import read_model_description
 import reference
 from conftest import packaged
 from crane_master import CASES, METHODS
-from run_cases import format_table
+from run_cases import format_table, table_cells
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 BEGIN, END = "<!-- table: begin -->", "<!-- table: end -->"
@@ -20,7 +20,7 @@ BEGIN, END = "<!-- table: begin -->", "<!-- table: end -->"
 def test_readme_table_is_current():
     text = README.read_text()
     block = text[text.index(BEGIN) + len(BEGIN): text.index(END)].strip()
-    expected = format_table({(c, m): reference.metrics(c, m, "gs") for c in CASES for m in METHODS})
+    expected = format_table(table_cells({(c, m): reference.metrics(c, m, "gs") for c in CASES for m in METHODS}))
     assert block == expected, "README.md table is stale: paste out/table.md's table between the markers"
 
 
