@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Every check the project has: the main job as on a bare machine (libclang hidden, and
 # the dependency graph of its packages free of the fmi importer), formatting, clippy
-# (warnings are errors), a build of the benchmarks, packing both FMUs, the Rust tests
-# (cargo test, including the black-box tests that load the .fmu files through the fmi
-# importer: conformance suite, fuzzer, panic safety, concurrency, the glibc floor),
-# the FMUs' documentation pages and the main job's report rendered in Chromium
-# (scripts/check-docs.sh), valgrind memcheck over both FMUs (scripts/valgrind.sh), the FMUs in a Debian 11 userland
-# (scripts/check-old-glibc.sh), the FMI cross-check tree (scripts/cross-check.sh), the
-# mutation-testing setup (scripts/mutants.sh --list, which installs the pinned
-# cargo-mutants) and the Python tests (pytest with fmpy, libcosim, Ecos and fmutool).
+# (warnings are errors), packing both FMUs, the FMUs' documentation pages and the main
+# job's report rendered in Chromium (scripts/check-docs.sh), the Rust tests (cargo test,
+# including the black-box tests that load the .fmu files through the fmi importer:
+# conformance suite, fuzzer, panic safety, concurrency, the glibc floor), the benchmarks
+# built and each criterion benchmark run once, valgrind memcheck over both FMUs
+# (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
+# the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
+# (scripts/mutants.sh --list, which installs the pinned cargo-mutants) and the Python
+# tests (pytest with fmpy, libcosim, Ecos and fmutool).
 # Installs what a fresh
 # machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
 # crate), valgrind, debootstrap, chromium (and nodejs/npm if absent; check-docs.sh) and a
@@ -51,9 +52,6 @@ cargo fmt --all -- --check
 step "cargo clippy --all-targets --all-features -- -D warnings"
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 
-step "benches build"
-cargo bench --workspace --no-run
-
 step "package the FMUs (portable; the main job built them), write the reference runner's results"
 scripts/package.sh
 cargo run --quiet --release -p crane --bin reference -- target/reference
@@ -69,6 +67,13 @@ trap 'rm -f "$log"' EXIT
 
 step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
+
+step "the benchmarks: built, and each criterion benchmark run once (scripts/bench.sh measures)"
+# In the test profile, on cargo test's artifacts (a release build of the benchmarks took
+# 4.4 min of a cold run here; scripts/bench.sh builds them so). link_flavour compares
+# with a host-linked build that only scripts/bench.sh packs: built, not run.
+cargo build --workspace --benches
+cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead --bench c_floor
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh

@@ -16,8 +16,9 @@ use std::fmt::Write;
 use std::path::PathBuf;
 
 /// Gap rule of the issue: 10 % of the paper's value (t_s, E_ss; M_p with a floor of
-/// 0.1 percentage points, since 10 % of 0 is 0), 0.3° for angles.
-fn is_gap(metric: &str, ours: f64, paper: f64) -> bool {
+/// 0.1 percentage points, since 10 % of 0 is 0), 0.3° for angles (`metric`: `"t_s"`,
+/// `"M_p"`, `"θ_max"`, `"E_ss"`).
+pub fn is_gap(metric: &str, ours: f64, paper: f64) -> bool {
     let tolerance = match metric {
         "θ_max" => 0.3,
         "M_p" => (0.1 * paper.abs()).max(0.1),

@@ -13,6 +13,7 @@ use crate::plot::{self, Panel, Series};
 use crate::ssv::{changed, describe};
 use crate::{start, unit_of};
 use crane::paper::{Case, Method};
+use crane::reproduction::is_gap;
 use crane::runner::Coupling;
 use fmi2_export::Model;
 use fmi2_export::table::{Causality, Type, Value, Variable};
@@ -433,7 +434,8 @@ fn reproduction() -> Result<String, String> {
          when this FMU was packed (the FMUs through fmpy give the same results; the project's tests \
          check it). Ours next to the paper's Tables 1 and 2; t<sub>s</sub> on a 2 % band (5 % with \
          friction), M<sub>p</sub> the overshoot, θ<sub>max</sub> the largest swing, E<sub>ss</sub> \
-         the final error. Shaded: more than 10 % (0.3°) from the paper; the project's \
+         the final error. Shaded: more than 10 % from the paper (0.3° for θ<sub>max</sub>, at least 0.1 points \
+         for M<sub>p</sub>: the gap rule of <code>docs/reproduction.md</code>); the project's \
          <code>docs/reproduction.md</code> measures the cause of every gap.</p>\n\
          <table><tr><th>case</th><th>method</th><th>t<sub>s</sub> (s)</th><th>paper</th>\
          <th>M<sub>p</sub> (%)</th><th>paper</th><th>θ<sub>max</sub> (°)</th><th>paper</th>\
@@ -464,9 +466,9 @@ fn reproduction() -> Result<String, String> {
             let pair = |ours: Option<f64>,
                         paper: Option<f64>,
                         digits: usize,
-                        tolerance: f64,
+                        metric: &str,
                         absent: &str| {
-                let gap = matches!((ours, paper), (Some(o), Some(p)) if (o - p).abs() > tolerance.max(0.1 * p.abs()));
+                let gap = matches!((ours, paper), (Some(o), Some(p)) if is_gap(metric, o, p));
                 let class = if gap { " gap" } else { "" };
                 format!(
                     "<td class=\"num{class}\">{}</td><td class=\"num\">{}</td>",
@@ -479,14 +481,20 @@ fn reproduction() -> Result<String, String> {
                 "<tr><td>{}</td><td>{}</td>{}{}{}{}</tr>",
                 case.name(),
                 escape(method.name()),
-                pair(m.settling_time, p.settling_time, 2, 0.0, t_s_absent),
-                pair(Some(m.overshoot), p.overshoot, 2, 0.1, "–"),
-                pair(Some(m.theta_max_deg), Some(p.theta_max_deg), 2, 0.3, "–"),
+                pair(m.settling_time, p.settling_time, 2, "t_s", t_s_absent),
+                pair(Some(m.overshoot), p.overshoot, 2, "M_p", "–"),
+                pair(
+                    Some(m.theta_max_deg),
+                    Some(p.theta_max_deg),
+                    2,
+                    "θ_max",
+                    "–"
+                ),
                 pair(
                     Some(m.steady_state_error),
                     p.steady_state_error,
                     3,
-                    0.0,
+                    "E_ss",
                     "–"
                 ),
             );
