@@ -3,6 +3,7 @@
 //! Plain SVG 1.1 with no script, font files or external references, so a page renders
 //! offline in any browser and packs byte-reproducibly (coordinates rounded to 0.1 px).
 
+use crate::page::escape;
 use std::fmt::Write;
 
 /// One curve of a panel: samples `(t, y)`.
@@ -28,13 +29,6 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// A fixed y range.
     pub range: Option<(f64, f64)>,
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// About five round tick values covering `[lo, hi]`.
