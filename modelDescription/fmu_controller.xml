@@ -73,7 +73,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: refused calls and values, failed steps (always logged)"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logCalls" description="Every FMI call by name (debug; on only when fmi2SetDebugLogging enables it)"/>
+    <Category name="logCalls" description="Every FMI call by name (debug; on only when fmi2SetDebugLogging or fmi3SetDebugLogging enables it)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>

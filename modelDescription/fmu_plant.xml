@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{0bb1dd70-d5fa-6d70-6699-7bb91485a2b3}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{9e578c17-dbc6-1463-0945-0618ff0c3fd0}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -34,6 +35,10 @@
     <Unit name="N/s">
       <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit rad="1" s="-2"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Disturbance" description="1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4">
@@ -43,7 +48,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: refused calls and values, failed steps (always logged)"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logCalls" description="Every FMI call by name (debug; on only when fmi2SetDebugLogging enables it)"/>
+    <Category name="logCalls" description="Every FMI call by name (debug; on only when fmi2SetDebugLogging or fmi3SetDebugLogging enables it)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
@@ -137,19 +142,37 @@
     <ScalarVariable name="dF_drive_max" valueReference="37" description="Drive rate limit on the applied force (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/s" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="40" description="Model Exchange: time derivative of x (= v)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v)" valueReference="41" description="Model Exchange: time derivative of v, the cart&apos;s acceleration" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta)" valueReference="42" description="Model Exchange: time derivative of theta (= omega)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s" derivative="16"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega)" valueReference="43" description="Model Exchange: time derivative of omega, the swing&apos;s angular acceleration" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="17"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
+      <Unknown index="14" dependencies="14"/>
+      <Unknown index="15" dependencies="15"/>
+      <Unknown index="16" dependencies="16"/>
+      <Unknown index="17" dependencies="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="14"/>
       <Unknown index="15"/>
@@ -160,6 +183,10 @@
       <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

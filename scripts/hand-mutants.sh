@@ -79,15 +79,15 @@ mutant crane/src/control/tde_smc.rs "ForceSource::Applied => y.f_applied," \
 mutant crane/src/control/mod.rs "self.value + 0.5 * dt * (self.last + y)" "self.value + dt * y" \
   -- "$crane_lib"
 # An entry of the standard's state table.
-mutant fmi2-export/src/instance.rs "Call::GetStatus => matches!(state, StepComplete | Terminated)," \
-  "Call::GetStatus => matches!(state, StepComplete)," -- "cargo test -q -p fmi2-export"
+mutant fmi-export/src/instance.rs "Call::GetStatus => matches!(state, StepComplete | Terminated)," \
+  "Call::GetStatus => matches!(state, StepComplete)," -- "cargo test -q -p fmi-export"
 # The stop time dropped when a state is deserialized: the FMU-state tests in-process, then
 # the packed FMUs under the fuzzer.
-mutant fmi2-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
+mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
   -- "cargo test -q -p fmu-plant -p fmu-controller --test fmu_state"
-mutant fmi2-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
+mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
   -- "scripts/package.sh && cargo test -q -p crane-fmu-tests --test fuzz -- --nocapture"
 # The library's panic hook silenced: a panic must not reach the host's stderr.
-mutant fmi2-export/src/ffi.rs "ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));" "" \
+mutant fmi-export/src/ffi.rs "ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));" "" \
   -- "scripts/package.sh && cargo test -q -p crane-fmu-tests --test panic"
 exit "$missed"

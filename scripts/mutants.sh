@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Mutation testing with cargo-mutants (pinned below; installed from the crate registry
-# if missing): every mutant cargo-mutants makes in crane/, fmi2-export/, fmu-plant/ and
+# if missing): every mutant cargo-mutants makes in crane/, fmi-export/, fmu-plant/ and
 # fmu-controller/ (.cargo/mutants.toml says which files), each judged by the tests that
 # run in-process on the mutated code:
 #   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs)
 #                  and the model crates' (FMU states of every law, through crane's
 #                  Persist), without the snapshots of docs/reproduction.md and
 #                  docs/deployment/map.csv, which only say that something changed;
-#   fmi2-export    fmi2-export's tests and the model crates' (FMU states through the C
+#   fmi-export    fmi-export's tests and the model crates' (FMU states through the C
 #                  entry points in-process, golden XML, allocations);
-#   fmu-plant,     their own tests and fmi2-export's.
+#   fmu-plant,     their own tests and fmi-export's.
 #   fmu-controller
 # The black-box suites of tests/ load target/fmu/*.fmu, which a mutant never reaches
 # (they refuse stale FMUs), so they are not the judge here. Writes
@@ -43,7 +43,7 @@ crates=("$@")
 # The commit the mutants are made from (the working tree's changes, if any, come along).
 MUTANTS_COMMIT="$(git log -1 --format=%h)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
 export MUTANTS_COMMIT
-[ ${#crates[@]} -gt 0 ] || crates=(crane fmi2-export fmu-plant fmu-controller)
+[ ${#crates[@]} -gt 0 ] || crates=(crane fmi-export fmu-plant fmu-controller)
 
 # Compares the shipped target/fmu with a fresh packing: a mutant's scratch tree has no build.
 shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
@@ -52,9 +52,9 @@ for crate in "${crates[@]}"; do
     crane) tests=crane,fmu-plant,fmu-controller
       skip=(-- -- --skip committed_reproduction_is_current --skip the_committed_map_holds_what_the_study_measures_now
         --skip packing_twice_gives_the_bytes_of_the_shipped_fmu) ;;
-    fmi2-export) tests=fmi2-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
-    fmu-plant|fmu-controller) tests=$crate,fmi2-export skip=("${shipped[@]}") ;;
-    *) echo "unknown crate $crate: crane, fmi2-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
+    fmi-export) tests=fmi-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
+    fmu-plant|fmu-controller) tests=$crate,fmi-export skip=("${shipped[@]}") ;;
+    *) echo "unknown crate $crate: crane, fmi-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
   esac
   if [ ${#list[@]} -gt 0 ]; then
     echo "$crate: $(cargo mutants --list -p "$crate" "${filter[@]}" | wc -l) mutants"

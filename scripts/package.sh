@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Builds both FMUs (profile `ship`: release with fat LTO) as portable Linux libraries and
-# packs them: target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu
+# packs them: target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu (FMI 2.0), and
+# target/fmu/fmi3/fmu_plant.fmu and target/fmu/fmi3/fmu_controller.fmu (FMI 3.0; the same
+# library, which exports both standards' functions; the plant's FMUs of both standards
+# carry Model Exchange beside Co-Simulation)
 # (modelDescription.xml, model.png, binaries/linux64/<id>.so, documentation/index.html with
 # the model's equations, the closed loop, the variables and the reproduction, generated
 # from the same tables; modelDescription/src/page.rs), and the
@@ -44,6 +47,12 @@ for id in "${ids[@]}"; do
   cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
     "${floor[@]}" "$built/lib${id}.so" "$dir/${id}.fmu"
   echo "packed $dir/${id}.fmu"
+  if [ "$id" != fmu_panic ]; then
+    mkdir -p "$dir/fmi3"
+    cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
+      --fmi3 "${floor[@]}" "$built/lib${id}.so" "$dir/fmi3/${id}.fmu"
+    echo "packed $dir/fmi3/${id}.fmu"
+  fi
 done
 if [ "$flavour" = portable ]; then
   # The closed loop as an SSP (fmpy's simulate_ssp runs it, a Jacobi master): the paper's

@@ -12,7 +12,7 @@
 # tests (pytest with fmpy, libcosim, Ecos and fmutool).
 # Installs what a fresh
 # machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
-# crate), valgrind, debootstrap, chromium (and nodejs/npm if absent; check-docs.sh) and a
+# crate), valgrind, debootstrap, libxml2-utils (xmllint, the schema tests), chromium (and nodejs/npm if absent; check-docs.sh) and a
 # venv with the pinned requirements.
 # Ends with one line: "tests: N passed, M failed".
 # Usage: scripts/test.sh
@@ -26,7 +26,7 @@ if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 
   rustup component add rustfmt clippy
 fi
 missing=()
-for pkg in libclang-dev valgrind debootstrap; do
+for pkg in libclang-dev valgrind debootstrap libxml2-utils; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -219,6 +219,22 @@ impl PlantConfig {
     /// Most sub-steps one call may take: bounds the time a step can cost.
     pub const MAX_SUBSTEPS: f64 = 1e6;
 
+    /// The right-hand side `(ẋ, v̇, θ̇, ω̇)` of (1), (2) in state `s` with the force
+    /// `force` and the external disturbances `d1_ext`, `d2_ext` (what RK4 integrates,
+    /// and what a Model Exchange importer's integrator asks for).
+    #[inline]
+    pub fn derivative(&self, s: &State, force: f64, d1_ext: f64, d2_ext: f64) -> State {
+        let p = &self.params;
+        let (d1, d2) = self.disturbance.evaluate(p, s);
+        let (x_dd, theta_dd) = p.accelerations(s, force, d1 + d1_ext, d2 + d2_ext);
+        State {
+            x: s.v,
+            v: x_dd,
+            theta: s.omega,
+            omega: theta_dd,
+        }
+    }
+
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
         self.params.validate()?;
@@ -367,15 +383,21 @@ impl Plant {
     /// `(ẋ, v̇, θ̇, ω̇)` in state `s`.
     #[inline]
     fn derivative(&self, s: &State, force: f64) -> State {
-        let p = &self.config.params;
-        let (d1, d2) = self.config.disturbance.evaluate(p, s);
-        let (x_dd, theta_dd) = p.accelerations(s, force, d1 + self.d1_ext, d2 + self.d2_ext);
-        State {
-            x: s.v,
-            v: x_dd,
-            theta: s.omega,
-            omega: theta_dd,
+        self.config.derivative(s, force, self.d1_ext, self.d2_ext)
+    }
+
+    /// Puts the plant in state `s` (a Model Exchange importer's integrator owns the
+    /// states); the outputs follow, the sensors are not read.
+    pub fn set_state(&mut self, s: State) -> Result<(), Error> {
+        if !s.is_finite() {
+            return Err(Error::Diverged {
+                what: "plant state",
+            });
         }
+        self.state = s;
+        let measured = (s.x, s.theta);
+        self.outputs = self.outputs_at(self.outputs.f_applied, measured);
+        Ok(())
     }
 
     /// One classical RK4 step of length `dt`.

@@ -5,17 +5,26 @@ use crane::control::{Controller, Measurement};
 use crane::paper::{Case, Method};
 use crane::plant::Plant;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread: the test harness's own threads (its output
+    /// capture, the main thread) allocate when they like and do not count.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.with(|n| n.set(n.get() + 1));
+}
 
 // SAFETY: forwards every call unchanged to the system allocator, which upholds the
-// `GlobalAlloc` contract; the counter has no effect on the memory handed out.
+// `GlobalAlloc` contract; the counter (a const-initialised thread-local without
+// destructor, so touching it never allocates) has no effect on the memory handed out.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same layout contract as our caller's.
         unsafe { System.alloc(layout) }
     }
@@ -26,7 +35,7 @@ unsafe impl GlobalAlloc for Counting {
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: `ptr` came from `System.alloc` with this layout.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -40,7 +49,7 @@ fn plant_steps_and_controller_samples_do_not_allocate() {
     for method in Method::ALL {
         let mut plant = Plant::new(Case::Disturbed.plant()).unwrap();
         let mut controller = method.controller();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = ALLOCATIONS.with(Cell::get);
         for k in 0..2_000 {
             let y = Measurement::from(plant.outputs());
             let out = controller.sample(k as f64 * 1e-3, &y).unwrap();
@@ -49,7 +58,7 @@ fn plant_steps_and_controller_samples_do_not_allocate() {
         // Refused input takes the error path, which must not allocate either.
         assert!(plant.step(f64::NAN, 1e-3).is_err());
         assert!(controller.sample(0.0, &Measurement::default()).is_err());
-        let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let allocations = ALLOCATIONS.with(Cell::get) - before;
         assert_eq!(allocations, 0, "{}", method.name());
     }
 }

@@ -20,10 +20,10 @@ use crane::control::{
 };
 use crane::persist::Persist;
 use crane::plant::CraneParams;
-use fmi2_export::table::{
+use fmi_export::table::{
     Causality, Initial, ModelInfo, ParameterSet, Type, Value, Variability, Variable,
 };
-use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
+use fmi_export::{Model, enum_parameter, real_input, real_output, real_parameter};
 
 /// Which law computes the force.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -634,7 +634,8 @@ impl Model for ControllerFmu {
     }
 }
 
-fmi2_export::export_fmi2!(ControllerFmu);
+fmi_export::export_fmi2!(ControllerFmu);
+fmi_export::export_fmi3!(ControllerFmu);
 
 #[cfg(test)]
 mod tests {

@@ -2,9 +2,9 @@
 //! sample with both force sources, the trajectory's anti-sway integral, Wu's ∫ sinθ,
 //! Lei's ∫ sgn s, the force limit, the estimators, the filtered estimate): get/set and serialize/deserialize continue exactly
 //! as the uninterrupted instance, up to and past the stop time
-//! (`fmi2-export/tests/support/fmu_state.rs`).
+//! (`fmi-export/tests/support/fmu_state.rs`).
 
-#[path = "../../fmi2-export/tests/support/fmu_state.rs"]
+#[path = "../../fmi-export/tests/support/fmu_state.rs"]
 mod fmu_state;
 
 use fmu_controller::ControllerFmu;

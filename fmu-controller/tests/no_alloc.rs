@@ -1,13 +1,13 @@
 //! No heap allocation on the controller FMU's step path: 10,000 cycles of
 //! `fmi2SetReal(x, v, theta, omega, F_applied)`, `fmi2DoStep`, `fmi2GetReal(F, x_ref, e,
-//! s, N_hat)` under a counting allocator (see `fmi2-export/tests/support/step_path.rs`),
+//! s, N_hat)` under a counting allocator (see `fmi-export/tests/support/step_path.rs`),
 //! with the paper's parameters and with the deployable set (`modelDescription/deployable.ssv`:
 //! the Kalman filter, sat switching, the filtered estimate, the wash-out).
 
-#[path = "../../fmi2-export/tests/support/step_path.rs"]
+#[path = "../../fmi-export/tests/support/step_path.rs"]
 mod step_path;
 
-use fmi2_export::table::Value;
+use fmi_export::table::Value;
 use fmu_controller::ControllerFmu;
 
 fn deployable() -> Vec<(String, Value)> {

@@ -1,5 +1,5 @@
-//! FMI 2.0 Co-Simulation FMU of the crane plant: the variable table and the glue to
-//! [`crane::plant`], where the equations live.
+//! The crane plant's FMU, FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange: the
+//! variable table and the glue to [`crane::plant`], where the equations live.
 //!
 //! `doStep(t, h)` integrates the exact nonlinear crane over `[t, t + h]` with the
 //! input force `F` and the external disturbances held constant (zero-order hold), by
@@ -13,13 +13,23 @@
 //! point; the noise generator is part of the FMU state), and a drive (lag `tau_drive`,
 //! saturation `F_drive_max`, rate limit `dF_drive_max`) stands between `F` and the
 //! force applied; `F_applied` is then what the drive applied.
+//!
+//! Model Exchange: the importer's integrator owns the continuous states
+//! `x, v, theta, omega` (derivatives `der(x)` … `der(omega)`, the right-hand side
+//! [`crane::plant::PlantConfig::derivative`] with `F`, `d1_ext`, `d2_ext` as they are
+//! set); no event indicators. Nothing is held over a step there, so `F_applied = F`
+//! (direct feedthrough), `d1, d2` are the disturbances in the current state, and
+//! `x_meas = x`, `theta_meas = theta`. The rig's sensors and drive are sampled per
+//! communication step, which Model Exchange has not: a rig parameter other than 0 is
+//! refused at `ExitInitializationMode` under Model Exchange, naming it.
 
 use crane::persist::Persist;
-use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs};
-use fmi2_export::table::{
+use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs, State};
+use fmi_export::instance::ContinuousState;
+use fmi_export::table::{
     Causality, Initial, ModelInfo, ParameterSet, Type, Value, Variability, Variable,
 };
-use fmi2_export::{Model, enum_parameter, real_input, real_output, real_parameter};
+use fmi_export::{Model, enum_parameter, real_input, real_local, real_output, real_parameter};
 
 /// The plant FMU's data: parameters, inputs and, after initialisation, the plant.
 #[derive(Clone, Debug, Default)]
@@ -29,27 +39,46 @@ pub struct PlantFmu {
     d1_ext: f64,
     d2_ext: f64,
     plant: Option<Plant>,
+    /// Initialised for Model Exchange: nothing is held over a step.
+    model_exchange: bool,
 }
 
 impl PlantFmu {
-    /// The outputs: the plant's, or before initialisation those of the initial state.
+    /// The outputs: the plant's after a Co-Simulation step; those of the current state
+    /// before initialisation (the initial state) and under Model Exchange.
     fn outputs(&self) -> PlantOutputs {
         match &self.plant {
-            Some(plant) => *plant.outputs(),
-            None => {
+            Some(plant) if !self.model_exchange => *plant.outputs(),
+            _ => {
                 let c = &self.config;
-                let (d1, d2) = c.disturbance.evaluate(&c.params, &c.initial);
+                let state = self.state();
+                let (d1, d2) = c.disturbance.evaluate(&c.params, &state);
                 PlantOutputs {
-                    state: c.initial,
-                    f_applied: 0.0,
+                    state,
+                    f_applied: if self.model_exchange { self.force } else { 0.0 },
                     d1: d1 + self.d1_ext,
                     d2: d2 + self.d2_ext,
-                    // The sensors are first read at initialisation.
-                    x_meas: c.initial.x,
-                    theta_meas: c.initial.theta,
+                    // Read at initialisation; exact under Model Exchange.
+                    x_meas: state.x,
+                    theta_meas: state.theta,
                 }
             }
         }
+    }
+
+    /// The plant's state, or the initial state before initialisation.
+    fn state(&self) -> State {
+        self.plant
+            .as_ref()
+            .map_or(self.config.initial, |p| *p.state())
+    }
+
+    /// `(ẋ, v̇, θ̇, ω̇)` in the current state with the current inputs.
+    #[inline]
+    fn derivative(&self) -> State {
+        let s = self.state();
+        self.config
+            .derivative(&s, self.force, self.d1_ext, self.d2_ext)
     }
 }
 
@@ -73,7 +102,7 @@ const DISTURBANCES: &[(&str, &str)] = &[
     ("paper", "Friction and drag of the paper's section 6.4"),
 ];
 
-static VARIABLES: [Variable<PlantFmu>; 30] = [
+static VARIABLES: [Variable<PlantFmu>; 34] = [
     real_parameter!(
         0,
         "M",
@@ -320,6 +349,58 @@ static VARIABLES: [Variable<PlantFmu>; 30] = [
         Some(1e12),
         config.drive.rate_max
     ),
+    real_local!(
+        40,
+        "der(x)",
+        "Model Exchange: time derivative of x (= v)",
+        Some("m/s"),
+        |m: &PlantFmu| m.derivative().x
+    ),
+    real_local!(
+        41,
+        "der(v)",
+        "Model Exchange: time derivative of v, the cart's acceleration",
+        Some("m/s2"),
+        |m: &PlantFmu| m.derivative().v
+    ),
+    real_local!(
+        42,
+        "der(theta)",
+        "Model Exchange: time derivative of theta (= omega)",
+        Some("rad/s"),
+        |m: &PlantFmu| m.derivative().theta
+    ),
+    real_local!(
+        43,
+        "der(omega)",
+        "Model Exchange: time derivative of omega, the swing's angular acceleration",
+        Some("rad/s2"),
+        |m: &PlantFmu| m.derivative().omega
+    ),
+];
+
+/// The continuous states under Model Exchange, in the order of the state vector.
+const CONTINUOUS_STATES: &[ContinuousState] = &[
+    ContinuousState {
+        state: "x",
+        derivative: "der(x)",
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: "v",
+        derivative: "der(v)",
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: "theta",
+        derivative: "der(theta)",
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: "omega",
+        derivative: "der(omega)",
+        nominal: 1.0,
+    },
 ];
 
 impl Model for PlantFmu {
@@ -346,6 +427,55 @@ impl Model for PlantFmu {
         Ok(())
     }
 
+    const CONTINUOUS_STATES: &'static [ContinuousState] = CONTINUOUS_STATES;
+
+    fn initialize_model_exchange(&mut self, start_time: f64) -> Result<(), String> {
+        let (s, d) = (&self.config.sensors, &self.config.drive);
+        let rig = [
+            ("x_resolution", s.x_resolution),
+            ("theta_resolution", s.theta_resolution),
+            ("x_noise", s.x_noise),
+            ("theta_noise", s.theta_noise),
+            ("tau_drive", d.tau),
+            ("F_drive_max", d.force_max),
+            ("dF_drive_max", d.rate_max),
+        ];
+        if let Some((name, value)) = rig.iter().find(|(_, v)| *v != 0.0) {
+            return Err(format!(
+                "{name} = {value}: the rig's sensors and drive act per communication step, \
+                 which Model Exchange has not; allowed under Model Exchange: 0"
+            ));
+        }
+        self.initialize(start_time)?;
+        self.model_exchange = true;
+        Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        let s = self.state();
+        x.copy_from_slice(&[s.x, s.v, s.theta, s.omega]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        if let (Some(plant), [x, v, theta, omega]) = (&mut self.plant, x) {
+            let s = State {
+                x: *x,
+                v: *v,
+                theta: *theta,
+                omega: *omega,
+            };
+            // Finite: checked by the caller, so the plant takes it.
+            let _ = plant.set_state(s);
+        }
+    }
+
+    #[inline]
+    fn derivatives(&self, _t: f64, dx: &mut [f64]) -> Result<(), String> {
+        let d = self.derivative();
+        dx.copy_from_slice(&[d.x, d.v, d.theta, d.omega]);
+        Ok(())
+    }
+
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let plant = self.plant.as_mut().ok_or("not initialised")?;
         plant
@@ -355,7 +485,12 @@ impl Model for PlantFmu {
     }
 
     fn save_dynamic(&self, out: &mut Vec<f64>) {
-        out.push(f64::from(u8::from(self.plant.is_some())));
+        // 0: not initialised, 1: initialised for Co-Simulation, 2: for Model Exchange.
+        out.push(match (&self.plant, self.model_exchange) {
+            (None, _) => 0.0,
+            (Some(_), false) => 1.0,
+            (Some(_), true) => 2.0,
+        });
         if let Some(plant) = &self.plant {
             plant.save(out);
         }
@@ -364,10 +499,11 @@ impl Model for PlantFmu {
     fn restore_dynamic(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), String> {
         match words.next() {
             Some(0.0) => Ok(()),
-            Some(1.0) => {
+            Some(flag @ (1.0 | 2.0)) => {
                 let mut plant = Plant::new(self.config).map_err(|e| e.to_string())?;
                 plant.restore(words).map_err(|e| e.to_string())?;
                 self.plant = Some(plant);
+                self.model_exchange = *flag == 2.0;
                 Ok(())
             }
             _ => Err("invalid plant flag".into()),
@@ -375,7 +511,8 @@ impl Model for PlantFmu {
     }
 }
 
-fmi2_export::export_fmi2!(PlantFmu);
+fmi_export::export_fmi2!(PlantFmu);
+fmi_export::export_fmi3!(PlantFmu);
 
 #[cfg(test)]
 mod tests {

@@ -2,9 +2,9 @@
 //! disturbances, the paper's friction and drag, the sensors' noise generator and the
 //! drive continue exactly as the uninterrupted
 //! instance after get/set and serialize/deserialize, up to and past the stop time
-//! (`fmi2-export/tests/support/fmu_state.rs`).
+//! (`fmi-export/tests/support/fmu_state.rs`).
 
-#[path = "../../fmi2-export/tests/support/fmu_state.rs"]
+#[path = "../../fmi-export/tests/support/fmu_state.rs"]
 mod fmu_state;
 
 use fmu_plant::PlantFmu;

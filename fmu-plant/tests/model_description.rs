@@ -20,7 +20,7 @@ fn golden_model_description_is_current() {
 #[test]
 fn the_library_guid_is_the_xml_guid() {
     let rendered = model_description::render::<PlantFmu>().unwrap();
-    let guid = fmi2_export::guid::<PlantFmu>();
+    let guid = fmi_export::guid::<PlantFmu>();
     assert!(rendered.contains(&format!("guid=\"{guid}\"")));
 }
 
@@ -43,7 +43,7 @@ fn packing_twice_gives_the_bytes_of_the_shipped_fmu() {
 
 #[test]
 fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
-    for set in <fmu_plant::PlantFmu as fmi2_export::Model>::PARAMETER_SETS {
+    for set in <fmu_plant::PlantFmu as fmi_export::Model>::PARAMETER_SETS {
         let path = format!(
             "{}/../modelDescription/{}.ssv",
             env!("CARGO_MANIFEST_DIR"),
@@ -87,4 +87,28 @@ fn the_documentation_page_explains_the_model_and_is_checked_before_packing() {
     };
     let e = model_description::page::audit::<PlantFmu>(&external).unwrap_err();
     assert!(e.contains("external reference"), "{e}");
+}
+
+#[test]
+fn golden_fmi3_model_description_is_current_and_valid_against_the_schema() {
+    use fmi_export::instance::Standard;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/fmi3/fmu_plant.xml"
+    );
+    let golden = std::fs::read_to_string(path).unwrap();
+    let rendered = model_description::render_for::<PlantFmu>(Standard::Fmi3).unwrap();
+    assert!(
+        golden == rendered,
+        "{path} is stale: run cargo run -p fmu-plant --features pack --bin pack_plant -- --fmi3 --xml {path}"
+    );
+    let token = fmi_export::guid::<PlantFmu>();
+    assert!(rendered.contains(&format!("instantiationToken=\"{token}\"")));
+    model_description::validate_schema(&rendered, Standard::Fmi3).unwrap();
+    // The FMI 2.0 XML against its schema too, and a broken one refused.
+    let fmi2 = model_description::render::<PlantFmu>().unwrap();
+    model_description::validate_schema(&fmi2, Standard::Fmi2).unwrap();
+    let broken = rendered.replace("causality=\"output\"", "causality=\"outflow\"");
+    let e = model_description::validate_schema(&broken, Standard::Fmi3).unwrap_err();
+    assert!(e.contains("outflow"), "{e}");
 }

@@ -1,9 +1,9 @@
 //! No heap allocation on the plant FMU's step path: 10,000 cycles of `fmi2SetReal(F)`,
 //! `fmi2DoStep`, `fmi2GetReal(outputs)` under a counting allocator (see
-//! `fmi2-export/tests/support/step_path.rs`), ideal and as the deployment study's rig
+//! `fmi-export/tests/support/step_path.rs`), ideal and as the deployment study's rig
 //! (`modelDescription/rig.ssv`: noisy, quantised sensors and the drive).
 
-#[path = "../../fmi2-export/tests/support/step_path.rs"]
+#[path = "../../fmi-export/tests/support/step_path.rs"]
 mod step_path;
 
 use fmu_plant::PlantFmu;

@@ -2,7 +2,7 @@
 //! model's variable table (quick-xml), the documentation page and icon ([`page`]), and
 //! packs the `.fmu` (zip).
 //!
-//! - GUID: [`fmi2_export::guid`], the same function the library calls at
+//! - GUID: [`fmi_export::guid`], the same function the library calls at
 //!   `fmi2Instantiate`, so XML and binary always agree.
 //! - `<CoSimulation>` lists only the capabilities that are true.
 //! - A choice (`Type::Choice`) is an `<Integer>` with `min="1"`, `max="n"` and a
@@ -23,8 +23,9 @@ pub mod plot;
 pub mod sources;
 pub mod ssv;
 
-use fmi2_export::Model;
-use fmi2_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
+use fmi_export::Model;
+use fmi_export::instance::Standard;
+use fmi_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use std::io::Write;
@@ -119,6 +120,11 @@ const UNITS: &[Unit] = &[
         name: "rad/s",
         base: &[("rad", 1), ("s", -1)],
         display: Some(("deg/s", DEG_PER_RAD)),
+    },
+    Unit {
+        name: "rad/s2",
+        base: &[("rad", 1), ("s", -2)],
+        display: Some(("deg/s2", DEG_PER_RAD)),
     },
     Unit {
         name: "m/(rad.s)",
@@ -223,55 +229,160 @@ fn units_of<'a, M: 'a>(
     Ok(units)
 }
 
-/// `modelDescription.xml` of model `M`.
+/// `modelDescription.xml` of model `M` for FMI 2.0.
 pub fn render<M: Model>() -> Result<String, String> {
-    let variables = M::variables();
-    fmi2_export::table::validate_table(variables)?;
-    let units = units_of(variables)?;
-    write_xml::<M>(&units).map_err(|e| format!("cannot write XML: {e}"))
+    render_for::<M>(Standard::Fmi2)
 }
 
-fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
+/// `modelDescription.xml` of model `M` for `standard`.
+pub fn render_for<M: Model>(standard: Standard) -> Result<String, String> {
+    let variables = M::variables();
+    fmi_export::table::validate_table(variables)?;
+    let units = units_of(variables)?;
+    let states = continuous_states::<M>()?;
+    write_xml::<M>(standard, &units, &states).map_err(|e| format!("cannot write XML: {e}"))
+}
+
+/// FMI 3.0's independent variable, which the tables have not (FMI 2.0 declares none).
+const TIME: (&str, &str) = ("time", "Simulation time");
+
+/// The rows of each continuous state and its derivative (Model Exchange), checked:
+/// both in the table, continuous `Real`s, the state an output, the derivative local.
+fn continuous_states<M: Model>() -> Result<Vec<(usize, usize)>, String> {
+    let variables = M::variables();
+    let row = |name: &str| {
+        variables
+            .iter()
+            .position(|v| v.name == name)
+            .ok_or_else(|| format!("continuous state: no variable {name:?}"))
+    };
+    M::CONTINUOUS_STATES
+        .iter()
+        .map(|s| {
+            let (state, derivative) = (row(s.state)?, row(s.derivative)?);
+            let (x, dx) = (&variables[state], &variables[derivative]);
+            let real = |v: &Variable<M>| {
+                matches!(v.ty, Type::Real { .. }) && v.variability == Variability::Continuous
+            };
+            if !(real(x) && real(dx) && x.causality == Causality::Output && dx.causality == Causality::Local) {
+                return Err(format!(
+                    "{} / {}: a state is a continuous Real output, its derivative a continuous Real local",
+                    x.name, dx.name
+                ));
+            }
+            Ok((state, derivative))
+        })
+        .collect()
+}
+
+/// The type attributes of `v` (unit, range, start, the choice's declared type) and its
+/// element's name in `standard`.
+fn typed<M>(
+    v: &Variable<M>,
+    standard: Standard,
+    units: &[&Unit],
+    defaults: &M,
+) -> (&'static str, Vec<(&'static str, String)>) {
+    let v3 = standard == Standard::Fmi3;
+    let mut typed: Vec<(&str, String)> = Vec::new();
+    let element = match v.ty {
+        Type::Real { unit, min, max } => {
+            if let Some(unit) = unit {
+                typed.push(("unit", unit.into()));
+                if let Some(display) = units
+                    .iter()
+                    .find(|u| u.name == unit)
+                    .and_then(|u| u.display)
+                {
+                    typed.push(("displayUnit", display.0.into()));
+                }
+            }
+            typed.extend(min.map(|m| ("min", real(m))));
+            typed.extend(max.map(|m| ("max", real(m))));
+            if v3 { "Float64" } else { "Real" }
+        }
+        Type::Choice { name, items } => {
+            typed.push(("declaredType", name.into()));
+            typed.push(("min", "1".into()));
+            typed.push(("max", items.len().to_string()));
+            if v3 { "Int32" } else { "Integer" }
+        }
+        Type::Integer { min, max } => {
+            typed.push(("min", min.to_string()));
+            typed.push(("max", max.to_string()));
+            if v3 { "Int32" } else { "Integer" }
+        }
+        Type::Boolean => "Boolean",
+    };
+    typed.extend(start(v, defaults).map(|s| ("start", s)));
+    (element, typed)
+}
+
+fn pairs<'a>(owned: &'a [(&'a str, String)]) -> Vec<(&'a str, &'a str)> {
+    owned.iter().map(|(k, s)| (*k, s.as_str())).collect()
+}
+
+fn write_xml<M: Model>(
+    standard: Standard,
+    units: &[&Unit],
+    states: &[(usize, usize)],
+) -> std::io::Result<String> {
     let info = M::INFO;
     let variables = M::variables();
     let defaults = M::default();
-    let guid = fmi2_export::guid::<M>();
+    let guid = fmi_export::guid::<M>();
+    let v3 = standard == Standard::Fmi3;
+    let model_exchange = !states.is_empty();
     let mut x = Xml {
         w: Writer::new_with_indent(Vec::new(), b' ', 2),
     };
     x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    x.open(
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0"),
-            ("modelName", info.model_name),
-            ("guid", &guid),
-            ("description", info.description),
-            ("version", info.version),
-            ("generationTool", "crane-fmu"),
-            ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
-        ],
-    )?;
-    x.empty(
-        "CoSimulation",
-        &[
-            ("modelIdentifier", info.model_identifier),
-            ("canHandleVariableCommunicationStepSize", "true"),
-            ("canGetAndSetFMUstate", "true"),
-            ("canSerializeFMUstate", "true"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-        ],
-    )?;
+    let mut root = vec![
+        ("fmiVersion", if v3 { "3.0" } else { "2.0" }),
+        ("modelName", info.model_name),
+        (if v3 { "instantiationToken" } else { "guid" }, &guid),
+        ("description", info.description),
+        ("version", info.version),
+        ("generationTool", "crane-fmu"),
+        ("variableNamingConvention", "flat"),
+    ];
+    if !v3 {
+        root.push(("numberOfEventIndicators", "0"));
+    }
+    x.open("fmiModelDescription", &root)?;
+    // FMI 2.0 spells the FMU state `FMUstate`, FMI 3.0 `FMUState`.
+    let (get_set, serialize) = if v3 {
+        ("canGetAndSetFMUState", "canSerializeFMUState")
+    } else {
+        ("canGetAndSetFMUstate", "canSerializeFMUstate")
+    };
+    let mut common = vec![
+        ("modelIdentifier", info.model_identifier),
+        (get_set, "true"),
+        (serialize, "true"),
+    ];
+    if !v3 {
+        common.push(("canNotUseMemoryManagementFunctions", "true"));
+    }
+    if model_exchange {
+        let mut me = common.clone();
+        me.push(("completedIntegratorStepNotNeeded", "true"));
+        if v3 {
+            me.retain(|(k, _)| *k != "completedIntegratorStepNotNeeded");
+            me.push(("needsCompletedIntegratorStep", "false"));
+        }
+        x.empty("ModelExchange", &me)?;
+    }
+    let mut cs = common;
+    cs.insert(1, ("canHandleVariableCommunicationStepSize", "true"));
+    x.empty("CoSimulation", &cs)?;
 
     x.open("UnitDefinitions", &[])?;
     for unit in units {
         x.open("Unit", &[("name", unit.name)])?;
         let exponents: Vec<(&str, String)> =
             unit.base.iter().map(|&(b, e)| (b, e.to_string())).collect();
-        let attributes: Vec<(&str, &str)> =
-            exponents.iter().map(|(b, e)| (*b, e.as_str())).collect();
-        x.empty("BaseUnit", &attributes)?;
+        x.empty("BaseUnit", &pairs(&exponents))?;
         if let Some((name, factor)) = unit.display {
             x.empty("DisplayUnit", &[("name", name), ("factor", &real(factor))])?;
         }
@@ -293,21 +404,26 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
                 continue;
             }
             let description = codes(items, true);
-            x.open(
-                "SimpleType",
-                &[("name", name), ("description", &description)],
-            )?;
-            x.empty(
-                "Integer",
-                &[("min", "1"), ("max", &items.len().to_string())],
-            )?;
-            x.close("SimpleType")?;
+            let n = items.len().to_string();
+            let range = [("min", "1"), ("max", n.as_str())];
+            if v3 {
+                let mut attributes = vec![("name", *name), ("description", description.as_str())];
+                attributes.extend(range);
+                x.empty("Int32Type", &attributes)?;
+            } else {
+                x.open(
+                    "SimpleType",
+                    &[("name", name), ("description", &description)],
+                )?;
+                x.empty("Integer", &range)?;
+                x.close("SimpleType")?;
+            }
         }
         x.close("TypeDefinitions")?;
     }
 
     x.open("LogCategories", &[])?;
-    for (name, description) in fmi2_export::LOG_CATEGORIES {
+    for (name, description) in fmi_export::LOG_CATEGORIES {
         x.empty("Category", &[("name", name), ("description", description)])?;
     }
     x.close("LogCategories")?;
@@ -321,7 +437,20 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
     )?;
 
     x.open("ModelVariables", &[])?;
-    for v in variables {
+    let time_vr = fmi_export::TIME_VALUE_REFERENCE.to_string();
+    if v3 {
+        x.empty(
+            "Float64",
+            &[
+                ("name", TIME.0),
+                ("valueReference", &time_vr),
+                ("description", TIME.1),
+                ("causality", "independent"),
+                ("variability", "continuous"),
+            ],
+        )?;
+    }
+    for (row, v) in variables.iter().enumerate() {
         let vr = v.vr.to_string();
         let description = match v.ty {
             Type::Choice { items, .. } => format!("{}: {}", v.description, codes(items, true)),
@@ -337,62 +466,108 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
         if let Some(i) = v.initial {
             attributes.push(("initial", initial(i)));
         }
-        x.open("ScalarVariable", &attributes)?;
-        let start = start(v, &defaults);
-        let mut typed: Vec<(&str, String)> = Vec::new();
-        let element = match v.ty {
-            Type::Real { unit, min, max } => {
-                if let Some(unit) = unit {
-                    typed.push(("unit", unit.into()));
-                    if let Some(display) = units
-                        .iter()
-                        .find(|u| u.name == unit)
-                        .and_then(|u| u.display)
-                    {
-                        typed.push(("displayUnit", display.0.into()));
-                    }
-                }
-                typed.extend(min.map(|m| ("min", real(m))));
-                typed.extend(max.map(|m| ("max", real(m))));
-                "Real"
-            }
-            Type::Choice { name, items } => {
-                typed.push(("declaredType", name.into()));
-                typed.push(("min", "1".into()));
-                typed.push(("max", items.len().to_string()));
-                "Integer"
-            }
-            Type::Integer { min, max } => {
-                typed.push(("min", min.to_string()));
-                typed.push(("max", max.to_string()));
-                "Integer"
-            }
-            Type::Boolean => "Boolean",
-        };
-        typed.extend(start.map(|s| ("start", s)));
-        let typed: Vec<(&str, &str)> = typed.iter().map(|(k, s)| (*k, s.as_str())).collect();
-        x.empty(element, &typed)?;
-        x.close("ScalarVariable")?;
+        let (element, mut typed) = typed(v, standard, units, &defaults);
+        // A derivative names its state: FMI 2.0 by index (1-based), FMI 3.0 by value
+        // reference.
+        if let Some(&(state, _)) = states.iter().find(|(_, d)| *d == row) {
+            let of = if v3 {
+                variables[state].vr as usize
+            } else {
+                state + 1
+            };
+            typed.push(("derivative", of.to_string()));
+        }
+        if v3 {
+            attributes.extend(pairs(&typed));
+            x.empty(element, &attributes)?;
+        } else {
+            x.open("ScalarVariable", &attributes)?;
+            x.empty(element, &pairs(&typed))?;
+            x.close("ScalarVariable")?;
+        }
     }
     x.close("ModelVariables")?;
 
-    let outputs: Vec<String> = variables
+    // FMI 2.0 names a variable by its index (1-based), FMI 3.0 by its value reference.
+    let id = |row: usize| {
+        if v3 {
+            variables[row].vr.to_string()
+        } else {
+            (row + 1).to_string()
+        }
+    };
+    let outputs: Vec<usize> = variables
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| (i + 1).to_string())
+        .map(|(i, _)| i)
         .collect();
+    // Co-Simulation alone: every output is a state of the FMU (no direct feedthrough).
+    // With Model Exchange, an output that is a continuous state depends on itself and
+    // any other on every known (F_applied = F there).
+    let dependencies = |row: usize| -> Option<String> {
+        if !model_exchange {
+            Some(String::new())
+        } else {
+            states.iter().find(|(s, _)| *s == row).map(|_| id(row))
+        }
+    };
+    let derivatives: Vec<usize> = states.iter().map(|&(_, d)| d).collect();
+    let mut initial_unknowns: Vec<usize> = outputs.iter().chain(&derivatives).copied().collect();
+    initial_unknowns.sort_unstable();
     x.open("ModelStructure", &[])?;
-    x.open("Outputs", &[])?;
-    for index in &outputs {
-        x.empty("Unknown", &[("index", index), ("dependencies", "")])?;
-    }
-    x.close("Outputs")?;
-    x.open("InitialUnknowns", &[])?;
-    for index in &outputs {
-        x.empty("Unknown", &[("index", index)])?;
-    }
-    x.close("InitialUnknowns")?;
+    let (output, derivative, initial_unknown) = if v3 {
+        ("Output", "ContinuousStateDerivative", "InitialUnknown")
+    } else {
+        ("Unknown", "Unknown", "Unknown")
+    };
+    let key = if v3 { "valueReference" } else { "index" };
+    let section = |x: &mut Xml,
+                   name: Option<&str>,
+                   element: &str,
+                   rows: &[usize],
+                   with_dependencies: bool|
+     -> std::io::Result<()> {
+        if rows.is_empty() {
+            return Ok(());
+        }
+        if let Some(name) = name {
+            x.open(name, &[])?;
+        }
+        for &row in rows {
+            let index = id(row);
+            let depends = if with_dependencies {
+                dependencies(row)
+            } else {
+                None
+            };
+            let mut attributes = vec![(key, index.as_str())];
+            if let Some(d) = &depends {
+                attributes.push(("dependencies", d.as_str()));
+            }
+            x.empty(element, &attributes)?;
+        }
+        if let Some(name) = name {
+            x.close(name)?;
+        }
+        Ok(())
+    };
+    let grouped = |name: &'static str| (!v3).then_some(name);
+    section(&mut x, grouped("Outputs"), output, &outputs, true)?;
+    section(
+        &mut x,
+        grouped("Derivatives"),
+        derivative,
+        &derivatives,
+        false,
+    )?;
+    section(
+        &mut x,
+        grouped("InitialUnknowns"),
+        initial_unknown,
+        &initial_unknowns,
+        false,
+    )?;
     x.close("ModelStructure")?;
     x.close("fmiModelDescription")?;
     let mut bytes = x.w.into_inner();
@@ -400,9 +575,53 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
+/// Validates `xml` against the XML schema of `standard` (the standards' own XSD files,
+/// committed under `modelDescription/schema/`) with `xmllint` (Debian's libxml2-utils,
+/// which `scripts/test.sh` installs).
+pub fn validate_schema(xml: &str, standard: Standard) -> Result<(), String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("schema");
+    let schema = match standard {
+        Standard::Fmi2 => dir.join("fmi2/fmi2ModelDescription.xsd"),
+        Standard::Fmi3 => dir.join("fmi3/fmi3ModelDescription.xsd"),
+    };
+    let mut child = std::process::Command::new("xmllint")
+        .args(["--noout", "--schema"])
+        .arg(&schema)
+        .arg("-")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot run xmllint ({e}): install libxml2-utils"))?;
+    child
+        .stdin
+        .take()
+        .ok_or("xmllint has no stdin")?
+        .write_all(xml.as_bytes())
+        .map_err(|e| format!("cannot write to xmllint: {e}"))?;
+    let out = child
+        .wait_with_output()
+        .map_err(|e| format!("xmllint: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} is not valid against {}: {}",
+            if standard == Standard::Fmi3 {
+                "FMI 3.0 XML"
+            } else {
+                "FMI 2.0 XML"
+            },
+            schema.display(),
+            String::from_utf8_lossy(&out.stderr)
+        ))
+    }
+}
+
 /// The command line of the packing binaries (`src/bin/pack_*.rs` of each model crate,
 /// which pass their crate's directory): `<library.so> <out.fmu>`
-/// packs a library that meets the portable floor ([`elf`]); `--any-glibc <library.so>
+/// packs a library that meets the portable floor ([`elf`]) as an FMI 2.0 FMU, with `--fmi3`
+/// first as an FMI 3.0 one (`--xml` too); `--any-glibc <library.so>
 /// <out.fmu>` packs one linked against this host's glibc (the benchmarks' comparison
 /// build only); `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
 /// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--check <file.fmu>` fails unless the `.fmu` was packed from
@@ -411,9 +630,15 @@ fn write_xml<M: Model>(units: &[&Unit]) -> std::io::Result<String> {
 pub fn cli<M: Model>(model_dir: &str) {
     let sets = M::PARAMETER_SETS;
     let model_dir = Path::new(model_dir);
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let standard = if args.first().is_some_and(|a| a == "--fmi3") {
+        args.remove(0);
+        Standard::Fmi3
+    } else {
+        Standard::Fmi2
+    };
     let result = match args.as_slice() {
-        [flag, xml] if flag == "--xml" => render::<M>().and_then(|text| {
+        [flag, xml] if flag == "--xml" => render_for::<M>(standard).and_then(|text| {
             std::fs::write(xml, text).map_err(|e| format!("cannot write {xml}: {e}"))
         }),
         [flag, name, out] if flag == "--ssv" => sets
@@ -433,12 +658,22 @@ pub fn cli<M: Model>(model_dir: &str) {
             write_file(&dir.join("documentation/index.html"), docs.html.as_bytes())?;
             write_file(&dir.join("model.png"), &docs.icon)
         }),
-        [flag, library, out] if flag == "--any-glibc" => {
-            pack::<M>(Path::new(library), Path::new(out), model_dir, true)
-        }
-        [library, out] => pack::<M>(Path::new(library), Path::new(out), model_dir, false),
+        [flag, library, out] if flag == "--any-glibc" => pack::<M>(
+            standard,
+            Path::new(library),
+            Path::new(out),
+            model_dir,
+            true,
+        ),
+        [library, out] => pack::<M>(
+            standard,
+            Path::new(library),
+            Path::new(out),
+            model_dir,
+            false,
+        ),
         _ => Err(
-            "usage: [--any-glibc] <library.so> <out.fmu> | --xml <out.xml> | \
+            "usage: [--fmi3] [--any-glibc] <library.so> <out.fmu> | [--fmi3] --xml <out.xml> | \
                   --ssv <name> <out.ssv> | --check <file.fmu> | --docs <dir>"
                 .into(),
         ),
@@ -504,6 +739,7 @@ pub fn pack_ssp(out: &Path, files: &[&Path]) -> Result<(), String> {
 /// Packs `library` (the built shared library of `M`, whose crate is at `model_dir`)
 /// into the `.fmu` at `out` ([`fmu_bytes`]).
 pub fn pack<M: Model>(
+    standard: Standard,
     library: &Path,
     out: &Path,
     model_dir: &Path,
@@ -511,7 +747,7 @@ pub fn pack<M: Model>(
 ) -> Result<(), String> {
     let so =
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    let bytes = fmu_bytes::<M>(&so, model_dir, any_glibc)
+    let bytes = fmu_bytes_for::<M>(standard, &so, model_dir, any_glibc)
         .map_err(|e| format!("{}: {e}", library.display()))?;
     write_file(out, &bytes)
 }
@@ -526,13 +762,28 @@ pub fn fmu_bytes<M: Model>(
     model_dir: &Path,
     any_glibc: bool,
 ) -> Result<Vec<u8>, String> {
+    fmu_bytes_for::<M>(Standard::Fmi2, so, model_dir, any_glibc)
+}
+
+/// [`fmu_bytes`] for `standard`: the same library (it exports both standards' functions)
+/// under the standard's platform directory (`linux64`, `x86_64-linux`), with its XML.
+pub fn fmu_bytes_for<M: Model>(
+    standard: Standard,
+    so: &[u8],
+    model_dir: &Path,
+    any_glibc: bool,
+) -> Result<Vec<u8>, String> {
     elf::needs(so).and_then(|needs| needs.check(any_glibc))?;
-    let xml = render::<M>()?;
+    let xml = render_for::<M>(standard)?;
     let docs = page::documentation::<M>(model_dir)?;
     let license = page::license_text();
     let built_from = sources::digest(model_dir)?;
     let id = M::INFO.model_identifier;
-    let binary = format!("binaries/linux64/{id}.so");
+    let platform = match standard {
+        Standard::Fmi2 => "linux64",
+        Standard::Fmi3 => "x86_64-linux",
+    };
+    let binary = format!("binaries/{platform}/{id}.so");
     let entries: [(&str, &[u8]); 6] = [
         ("modelDescription.xml", xml.as_bytes()),
         ("model.png", &docs.icon),

@@ -15,8 +15,8 @@ use crate::{start, unit_of};
 use crane::paper::{Case, Method};
 use crane::reproduction::is_gap;
 use crane::runner::Coupling;
-use fmi2_export::Model;
-use fmi2_export::table::{Causality, Type, Value, Variable};
+use fmi_export::Model;
+use fmi_export::table::{Causality, Type, Value, Variable};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -89,7 +89,7 @@ pub fn documentation<M: Model>(model_dir: &Path) -> Result<Documentation, String
         .map_err(|e| format!("{}/doc/icon.svg: {e}", model_dir.display()))?
         .png();
     let info = M::INFO;
-    let guid = fmi2_export::guid::<M>();
+    let guid = fmi_export::guid::<M>();
     let mut h = String::new();
     let _ = write!(
         h,
@@ -156,7 +156,7 @@ pub fn audit<M: Model>(docs: &Documentation) -> Result<(), String> {
             }
         }
     }
-    if !html.contains(&fmi2_export::guid::<M>()) {
+    if !html.contains(&fmi_export::guid::<M>()) {
         problems.push("no GUID".into());
     }
     if !html.contains(&format!(

@@ -1,6 +1,6 @@
 //! Which sources an FMU was built from: a digest of every file that goes into its
 //! library — the workspace's `Cargo.toml` and `Cargo.lock`, and the `Cargo.toml` and
-//! `src/` tree of `crane/`, `fmi2-export/` and the model crate. The packer stores it in
+//! `src/` tree of `crane/`, `fmi-export/` and the model crate. The packer stores it in
 //! the `.fmu` ([`ENTRY`]); the black-box tests compute it again from the sources at hand
 //! and refuse a `.fmu` packed from other sources ("run scripts/package.sh"), so a test
 //! never runs an old build without saying so.
@@ -47,7 +47,7 @@ pub fn digest(model_dir: &Path) -> Result<String, String> {
     let mut files = vec![root.join("Cargo.toml"), root.join("Cargo.lock")];
     for krate in [
         root.join("crane"),
-        root.join("fmi2-export"),
+        root.join("fmi-export"),
         model_dir.to_path_buf(),
     ] {
         files.push(krate.join("Cargo.toml"));
@@ -108,7 +108,7 @@ mod tests {
         // A workspace in miniature: a change to any file of it changes the digest.
         let root = std::env::temp_dir().join(format!("sources-{}", std::process::id()));
         let model = root.join("fmu-x");
-        for dir in ["crane/src", "fmi2-export/src", "fmu-x/src/bin"] {
+        for dir in ["crane/src", "fmi-export/src", "fmu-x/src/bin"] {
             std::fs::create_dir_all(root.join(dir)).unwrap();
         }
         for file in [
@@ -116,8 +116,8 @@ mod tests {
             "Cargo.lock",
             "crane/Cargo.toml",
             "crane/src/lib.rs",
-            "fmi2-export/Cargo.toml",
-            "fmi2-export/src/lib.rs",
+            "fmi-export/Cargo.toml",
+            "fmi-export/src/lib.rs",
             "fmu-x/Cargo.toml",
             "fmu-x/src/lib.rs",
             "fmu-x/src/bin/pack.rs",

@@ -9,10 +9,10 @@
 //! code; each parameter's description names the code's meaning.
 
 use super::{Xml, real, unit_of, units_of};
-use fmi2_export::Model;
+use fmi_export::Model;
 /// A parameter's value, as the FMI calls carry it.
-pub use fmi2_export::table::Value;
-use fmi2_export::table::{Causality, ParameterSet, Type, Variable};
+pub use fmi_export::table::Value;
+use fmi_export::table::{Causality, ParameterSet, Type, Variable};
 use quick_xml::Reader;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};

@@ -1,4 +1,5 @@
-"""A Gauss–Seidel co-simulation master for the two crane FMUs, on fmpy's FMU2Slave.
+"""A Gauss–Seidel co-simulation master for the two crane FMUs, on fmpy's FMU2Slave
+(FMI 2.0, target/fmu/) or FMU3Slave (FMI 3.0, target/fmu/fmi3/).
 
 At each communication point t_k = k·h: read the plant's outputs, hand them to the
 controller, step the controller (it samples them and computes F_k), hand F_k to the
@@ -16,6 +17,7 @@ import shutil
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
@@ -44,36 +46,60 @@ COUPLING = [("x_meas", "x"), ("v", "v"), ("theta_meas", "theta"), ("omega", "ome
 
 @dataclass
 class Slave:
-    """An instantiated FMU with its variables by name."""
+    """An instantiated FMU with its variables by name, of FMI `standard` 2 or 3."""
 
-    fmu: FMU2Slave
+    fmu: object
     variables: dict
     unzipdir: str
+    standard: int = 2
 
     @classmethod
-    def load(cls, model_identifier, instance_name):
-        path = str(FMU_DIR / f"{model_identifier}.fmu")
+    def load(cls, model_identifier, instance_name, standard=2):
+        directory = FMU_DIR if standard == 2 else FMU_DIR / "fmi3"
+        path = str(directory / f"{model_identifier}.fmu")
         md = read_model_description(path)
         unzipdir = extract(path)
-        fmu = FMU2Slave(
+        kind = FMU2Slave if standard == 2 else FMU3Slave
+        fmu = kind(
             guid=md.guid,
             unzipDirectory=unzipdir,
             modelIdentifier=md.coSimulation.modelIdentifier,
             instanceName=instance_name,
         )
         fmu.instantiate()
-        return cls(fmu, {v.name: v for v in md.modelVariables}, unzipdir)
+        return cls(fmu, {v.name: v for v in md.modelVariables}, unzipdir, standard)
 
     def vr(self, names):
         return [self.variables[n].valueReference for n in names]
 
+    def get(self, vrs):
+        return self.fmu.getReal(vrs) if self.standard == 2 else self.fmu.getFloat64(vrs)
+
+    def set(self, vrs, values):
+        if self.standard == 2:
+            self.fmu.setReal(vrs, values)
+        else:
+            self.fmu.setFloat64(vrs, values)
+
     def set_parameters(self, values):
         for name, value in values.items():
             variable = self.variables[name]
-            if variable.type in ("Integer", "Enumeration"):
-                self.fmu.setInteger([variable.valueReference], [int(value)])
+            if variable.type in ("Integer", "Enumeration", "Int32"):
+                setter = self.fmu.setInteger if self.standard == 2 else self.fmu.setInt32
+                setter([variable.valueReference], [int(value)])
             else:
-                self.fmu.setReal([variable.valueReference], [float(value)])
+                self.set([variable.valueReference], [float(value)])
+
+    def initialize(self, stop):
+        if self.standard == 2:
+            self.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+            self.fmu.enterInitializationMode()
+        else:
+            self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop)
+        self.fmu.exitInitializationMode()
+
+    def step(self, t, h):
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
 
     def free(self):
         self.fmu.terminate()
@@ -81,13 +107,13 @@ class Slave:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=()):
+def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=(), standard=2):
     """Runs `case` with `method` (a key of METHODS, or None: the controller's defaults),
-    then `extra` (instance, name, value) on top; returns a structured array with one row
-    per t_k, k = 0 … steps (the controller's F and x_ref at t_steps are NaN: never
-    computed)."""
-    plant = Slave.load("fmu_plant", "plant")
-    controller = Slave.load("fmu_controller", "controller")
+    then `extra` (instance, name, value) on top, through the FMUs of FMI `standard`;
+    returns a structured array with one row per t_k, k = 0 … steps (the controller's F
+    and x_ref at t_steps are NaN: never computed)."""
+    plant = Slave.load("fmu_plant", "plant", standard)
+    controller = Slave.load("fmu_controller", "controller", standard)
     slaves = {"plant": plant, "controller": controller}
     try:
         plant.set_parameters(CASES[case])
@@ -95,23 +121,21 @@ def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=()):
         for instance, name, value in extra:
             slaves[instance].set_parameters({name: value})
         for s in (plant, controller):
-            s.fmu.setupExperiment(startTime=0.0, stopTime=steps * h)
-            s.fmu.enterInitializationMode()
-            s.fmu.exitInitializationMode()
+            s.initialize(steps * h)
         y_out = plant.vr(SIGNALS)
         coupled_out, u_in = plant.vr([o for o, _ in COUPLING]), controller.vr([i for _, i in COUPLING])
         force_out, force_in = controller.vr(["F", "x_ref"]), plant.vr(["F"])
         rows = np.full((steps + 1, 8), np.nan)
         for k in range(steps):
             t = k * h
-            y = plant.fmu.getReal(y_out)
-            controller.fmu.setReal(u_in, plant.fmu.getReal(coupled_out))
-            controller.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-            force, x_ref = controller.fmu.getReal(force_out)
-            plant.fmu.setReal(force_in, [force])
-            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            y = plant.get(y_out)
+            controller.set(u_in, plant.get(coupled_out))
+            controller.step(t, h)
+            force, x_ref = controller.get(force_out)
+            plant.set(force_in, [force])
+            plant.step(t, h)
             rows[k] = [t, *y, force, x_ref]
-        rows[steps, :6] = [steps * h, *plant.fmu.getReal(y_out)]
+        rows[steps, :6] = [steps * h, *plant.get(y_out)]
     finally:
         plant.free()
         controller.free()

@@ -1,6 +1,6 @@
 //! The Co-Simulation state machine of FMI 2.0.5 (§4.2.4) as a table, transcribed from
 //! the standard's text independently of the FMUs' own implementation
-//! (`fmi2_export::instance::Call::allowed_in`), for the conformance suite and the
+//! (`fmi_export::instance::Call::allowed_in`), for the conformance suite and the
 //! fuzzer's oracle.
 
 /// The states an instance of these FMUs can be in.

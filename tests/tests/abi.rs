@@ -8,7 +8,7 @@ use fmi::fmi2::binding;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
-use fmi2_export::ffi as ours;
+use fmi_export::fmi2 as ours;
 use std::mem::{align_of, offset_of, size_of};
 
 fn instance(fmu: &Fmi2Import, name: &str) -> InstanceCS {
@@ -169,7 +169,7 @@ fn a_wrong_guid_is_refused_with_null_and_a_log_line() {
         "{:?}",
         logged("wrong-guid")
     );
-    // Model Exchange is refused the same way.
+    // Model Exchange: the plant has it, the controller has not (NULL and a log line).
     let guid = std::ffi::CString::new(fmu.model_description().guid.clone()).unwrap();
     let me = unsafe {
         lib.fmi2Instantiate(
@@ -182,7 +182,30 @@ fn a_wrong_guid_is_refused_with_null_and_a_log_line() {
             1,
         )
     };
+    assert!(!me.is_null());
+    unsafe { lib.fmi2FreeInstance(me) };
+    let controller = import("fmu_controller");
+    let lib = controller.binding("fmu_controller").unwrap();
+    let guid = std::ffi::CString::new(controller.model_description().guid.clone()).unwrap();
+    let me = unsafe {
+        lib.fmi2Instantiate(
+            c"controller-me".as_ptr(),
+            binding::fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            c"".as_ptr(),
+            &callbacks as *const _ as _,
+            0,
+            1,
+        )
+    };
     assert!(me.is_null());
+    assert!(
+        logged("controller-me")
+            .iter()
+            .any(|m| m.contains("no Model Exchange interface")),
+        "{:?}",
+        logged("controller-me")
+    );
 }
 
 #[test]

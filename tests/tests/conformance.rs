@@ -8,7 +8,7 @@
 //! error logged, no NaN read. Disallowed, or a capability the model description does
 //! not declare: `fmi2Error`, a log line naming the function, and the instance is in
 //! `error` afterwards. The table (`crane_fmu_tests::standard`) is transcribed from the standard, independently
-//! of the implementation's own (`fmi2_export::instance::Call::allowed_in`).
+//! of the implementation's own (`fmi_export::instance::Call::allowed_in`).
 //!
 //! The states `stepInProgress`, `stepFailed`, `stepCanceled` and `fatal` are not
 //! reachable: `fmi2DoStep` never returns `fmi2Pending` or `fmi2Discard` and no call

@@ -1,4 +1,4 @@
-//! A test-only FMU on the same generic layer as the shipped ones (`fmi2-export`), whose
+//! A test-only FMU on the same generic layer as the shipped ones (`fmi-export`), whose
 //! model panics where the input `trigger` says, so that a test can prove through the
 //! built library that a panic inside a model becomes `fmi2Error` and a log line, and
 //! that the host process survives. Never packed with the shipped FMUs
@@ -19,8 +19,8 @@
 //! calculated parameter `twice_trigger`, which the shipped FMUs lack, for the tests that
 //! setting either is refused.
 
-use fmi2_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
-use fmi2_export::{Model, real_output};
+use fmi_export::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
+use fmi_export::{Model, real_output};
 
 /// `trigger` value that makes `fmi2DoStep` panic.
 pub const PANIC_IN_DO_STEP: f64 = 1.0;
@@ -139,4 +139,5 @@ impl Model for PanicFmu {
     }
 }
 
-fmi2_export::export_fmi2!(PanicFmu);
+fmi_export::export_fmi2!(PanicFmu);
+fmi_export::export_fmi3!(PanicFmu);

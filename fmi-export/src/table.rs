@@ -106,6 +106,30 @@ pub enum Value {
     Boolean(bool),
 }
 
+impl Value {
+    /// The real it carries (NaN for another kind: never asked of the table's rows,
+    /// whose kind the dispatch checks first).
+    pub fn real(self) -> f64 {
+        match self {
+            Value::Real(x) => x,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The integer it carries (0 for another kind, as [`Value::real`]).
+    pub fn integer(self) -> i32 {
+        match self {
+            Value::Integer(i) => i,
+            _ => 0,
+        }
+    }
+
+    /// The boolean it carries (false for another kind, as [`Value::real`]).
+    pub fn boolean(self) -> bool {
+        matches!(self, Value::Boolean(true))
+    }
+}
+
 /// A named set of parameter values a model's crate ships (rendered as an SSP `.ssv`
 /// parameter set by the host-side tooling).
 #[derive(Debug)]
@@ -360,15 +384,17 @@ macro_rules! real_input {
     };
 }
 
-/// A continuous `Real` output with `initial="calculated"`, read by `$get`.
+/// A calculated continuous `Real` of causality `$causality` read by `$get` (no
+/// setter): the common body of [`real_output!`] and [`real_local!`].
+#[doc(hidden)]
 #[macro_export]
-macro_rules! real_output {
-    ($vr:expr, $name:expr, $description:expr, $unit:expr, $get:expr) => {
+macro_rules! real_calculated {
+    ($causality:ident, $vr:expr, $name:expr, $description:expr, $unit:expr, $get:expr) => {
         $crate::table::Variable {
             vr: $vr,
             name: $name,
             description: $description,
-            causality: $crate::table::Causality::Output,
+            causality: $crate::table::Causality::$causality,
             variability: $crate::table::Variability::Continuous,
             initial: Some($crate::table::Initial::Calculated),
             ty: $crate::table::Type::Real {
@@ -379,6 +405,23 @@ macro_rules! real_output {
             get: |m| $crate::table::Value::Real($get(m)),
             set: None,
         }
+    };
+}
+
+/// A continuous `Real` output computed by `$get` (initial = calculated, no setter).
+#[macro_export]
+macro_rules! real_output {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $get:expr) => {
+        $crate::real_calculated!(Output, $vr, $name, $description, $unit, $get)
+    };
+}
+
+/// A continuous `Real` local variable computed by `$get` (a Model Exchange
+/// derivative `der(…)`; initial = calculated, no setter).
+#[macro_export]
+macro_rules! real_local {
+    ($vr:expr, $name:expr, $description:expr, $unit:expr, $get:expr) => {
+        $crate::real_calculated!(Local, $vr, $name, $description, $unit, $get)
     };
 }
 

@@ -2,13 +2,15 @@
 //! global allocator, and [`allocations`], which counts the heap allocations of repeated
 //! `fmi2SetReal(inputs)` → `fmi2DoStep` → `fmi2GetReal(outputs)` cycles on an
 //! initialised instance. The calls go through the generic entry points of
-//! `fmi2_export::ffi`, which a model crate's exported `fmi2SetReal`, `fmi2DoStep` and
+//! `fmi_export::ffi`, which a model crate's exported `fmi2SetReal`, `fmi2DoStep` and
 //! `fmi2GetReal` forward to unchanged, with the same arguments. [`bytes_left_by_free`]
 //! counts what freeing an instance that still holds FMU states leaves on the heap.
 
-use fmi2_export::Model;
-use fmi2_export::ffi::{self, FMI2_CO_SIMULATION, FMI2_OK, Fmi2CallbackFunctions};
-use fmi2_export::table::Value;
+use fmi_export::Model;
+use fmi_export::ffi;
+use fmi_export::fmi2::{self, FMI2_CO_SIMULATION, FMI2_OK, Fmi2CallbackFunctions};
+use fmi_export::instance::Call;
+use fmi_export::table::Value;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::CString;
@@ -99,20 +101,18 @@ fn real(v: Value) -> f64 {
 unsafe fn initialised<M: Model>(
     parameters: &[(String, Value)],
     callbacks: &fmi::fmi2::CallbackFunctions,
-) -> ffi::Fmi2Component {
-    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+) -> fmi2::Fmi2Component {
+    let guid = CString::new(fmi_export::guid::<M>()).unwrap();
     // SAFETY: every pointer passed is valid for its call (NUL-terminated strings, the
     // callbacks struct, the caller keeps alive, with the layout of ours: the `fmi`
     // importer's, checked field by field in tests/tests/abi.rs); `c` is the live
     // component `instantiate` returned.
     unsafe {
-        let c = ffi::instantiate::<M>(
+        let c = fmi2::instantiate::<M>(
             c"step-path".as_ptr(),
             FMI2_CO_SIMULATION,
             guid.as_ptr(),
-            c"".as_ptr(),
             (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
-            0,
             0,
         );
         assert!(!c.is_null());
@@ -123,18 +123,31 @@ unsafe fn initialised<M: Model>(
             let vr = [vr::<M>(name)];
             let status = match *value {
                 Value::Real(x) => {
-                    ffi::set::<M, f64>(c, "fmi2SetReal", vr.as_ptr(), 1, &x, Value::Real)
+                    ffi::set::<M, f64>(c, "fmi2SetReal", vr.as_ptr(), 1, &x, 1, Value::Real)
                 }
                 Value::Integer(i) => {
-                    ffi::set::<M, i32>(c, "fmi2SetInteger", vr.as_ptr(), 1, &i, Value::Integer)
+                    ffi::set::<M, i32>(c, "fmi2SetInteger", vr.as_ptr(), 1, &i, 1, Value::Integer)
                 }
                 Value::Boolean(_) => panic!("{name}: a Boolean parameter is not supported here"),
             };
             assert_eq!(status, FMI2_OK, "{name} = {value:?}");
         }
-        assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(ffi::enter_initialization_mode::<M>(c), FMI2_OK);
-        assert_eq!(ffi::exit_initialization_mode::<M>(c), FMI2_OK);
+        assert_eq!(
+            ffi::setup_experiment::<M>(c, "fmi2SetupExperiment", fmi2::experiment(0.0, 0, 0.0)),
+            FMI2_OK
+        );
+        assert_eq!(
+            ffi::enter_initialization_mode::<M>(c, "fmi2EnterInitializationMode", None),
+            FMI2_OK
+        );
+        assert_eq!(
+            ffi::transition::<M>(
+                c,
+                Call::ExitInitializationMode,
+                "fmi2ExitInitializationMode"
+            ),
+            FMI2_OK
+        );
         c
     }
 }
@@ -165,23 +178,28 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
                 inputs.as_ptr(),
                 I,
                 u.as_ptr(),
+                I,
                 Value::Real,
             );
             assert_eq!(status, FMI2_OK);
-            assert_eq!(ffi::do_step::<M>(c, k as f64 * h, h), FMI2_OK);
+            assert_eq!(
+                ffi::do_step::<M>(c, "fmi2DoStep", k as f64 * h, h, Ok(()), |_| ()),
+                FMI2_OK
+            );
             let status = ffi::get::<M, f64>(
                 c,
                 "fmi2GetReal",
                 outputs.as_ptr(),
                 O,
                 y.as_mut_ptr(),
+                O,
                 Value::Real(0.0),
                 real,
             );
             assert_eq!(status, FMI2_OK);
         }
         let n = allocated() - before;
-        ffi::free_instance::<M>(c);
+        ffi::free_instance::<M>(c, "fmi2FreeInstance");
         (n, y)
     }
 }
@@ -199,10 +217,13 @@ pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
             let c = initialised::<M>(&[], &callbacks);
             for _ in 0..states {
                 let mut state = std::ptr::null_mut();
-                assert_eq!(ffi::get_fmu_state::<M>(c, &mut state), FMI2_OK);
+                assert_eq!(
+                    ffi::get_fmu_state::<M>(c, "fmi2GetFMUstate", &mut state),
+                    FMI2_OK
+                );
                 assert!(!state.is_null());
             }
-            ffi::free_instance::<M>(c);
+            ffi::free_instance::<M>(c, "fmi2FreeInstance");
         }
     };
     cycle(0);

@@ -1,5 +1,5 @@
 //! Shared by the model crates' `tests/fmu_state.rs` (included with `#[path]`): FMU
-//! states mean what they say. Through the generic entry points of `fmi2_export::ffi`
+//! states mean what they say. Through the generic entry points of `fmi_export::ffi`
 //! (which a model crate's exported functions forward to unchanged), in-process, so that
 //! a mutant of the FMI layer or of a model is what runs:
 //!
@@ -14,12 +14,14 @@
 // Shared by two test crates, each of which uses part of it.
 #![allow(dead_code)]
 
-use fmi2_export::Model;
-use fmi2_export::ffi::{
+use fmi_export::Model;
+use fmi_export::ffi;
+use fmi_export::fmi2::{
     self, FMI2_CO_SIMULATION, FMI2_ERROR, FMI2_LAST_SUCCESSFUL_TIME, FMI2_OK,
     Fmi2CallbackFunctions, Fmi2Component, Fmi2FmuState,
 };
-use fmi2_export::table::{Type, Value};
+use fmi_export::instance::Call;
+use fmi_export::table::{Type, Value};
 use std::ffi::CString;
 use std::marker::PhantomData;
 
@@ -53,20 +55,18 @@ fn vr<M: Model>(name: &str) -> u32 {
 
 impl<M: Model> Instance<M> {
     fn new(name: &str) -> Self {
-        let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+        let guid = CString::new(fmi_export::guid::<M>()).unwrap();
         let name = CString::new(name).unwrap();
         // The `fmi` importer's callbacks (its C logger): the same `#[repr(C)]` struct as
         // ours, checked field by field in tests/tests/abi.rs.
         let callbacks = Box::new(fmi::fmi2::CallbackFunctions::default());
         // SAFETY: valid NUL-terminated strings and callbacks that outlive the instance.
         let c = unsafe {
-            ffi::instantiate::<M>(
+            fmi2::instantiate::<M>(
                 name.as_ptr(),
                 FMI2_CO_SIMULATION,
                 guid.as_ptr(),
-                c"".as_ptr(),
                 (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
-                0,
                 0,
             )
         };
@@ -86,17 +86,24 @@ impl<M: Model> Instance<M> {
         let status = unsafe {
             match setting {
                 Setting::Real(n, x) => {
-                    ffi::set::<M, f64>(self.c, "fmi2SetReal", &vr::<M>(n), 1, &x, Value::Real)
+                    ffi::set::<M, f64>(self.c, "fmi2SetReal", &vr::<M>(n), 1, &x, 1, Value::Real)
                 }
-                Setting::Integer(n, i) => {
-                    ffi::set::<M, i32>(self.c, "fmi2SetInteger", &vr::<M>(n), 1, &i, Value::Integer)
-                }
+                Setting::Integer(n, i) => ffi::set::<M, i32>(
+                    self.c,
+                    "fmi2SetInteger",
+                    &vr::<M>(n),
+                    1,
+                    &i,
+                    1,
+                    Value::Integer,
+                ),
                 Setting::Boolean(n, b) => ffi::set::<M, i32>(
                     self.c,
                     "fmi2SetBoolean",
                     &vr::<M>(n),
                     1,
                     &i32::from(b),
+                    1,
                     |b| Value::Boolean(b != 0),
                 ),
             }
@@ -113,17 +120,30 @@ impl<M: Model> Instance<M> {
         // SAFETY: a live instance.
         unsafe {
             assert_eq!(
-                ffi::setup_experiment::<M>(self.c, 0, 0.0, 0.0, 1, stop),
+                ffi::setup_experiment::<M>(
+                    self.c,
+                    "fmi2SetupExperiment",
+                    fmi2::experiment(0.0, 1, stop)
+                ),
                 FMI2_OK
             );
-            assert_eq!(ffi::enter_initialization_mode::<M>(self.c), FMI2_OK);
+            assert_eq!(
+                ffi::enter_initialization_mode::<M>(self.c, "fmi2EnterInitializationMode", None),
+                FMI2_OK
+            );
         }
     }
 
     fn exit_initialisation(&self) {
         // SAFETY: a live instance.
         assert_eq!(
-            unsafe { ffi::exit_initialization_mode::<M>(self.c) },
+            unsafe {
+                ffi::transition::<M>(
+                    self.c,
+                    Call::ExitInitializationMode,
+                    "fmi2ExitInitializationMode",
+                )
+            },
             FMI2_OK
         );
     }
@@ -134,7 +154,8 @@ impl<M: Model> Instance<M> {
             self.set(Setting::Real(name, value));
         }
         // SAFETY: a live instance.
-        let status = unsafe { ffi::do_step::<M>(self.c, k as f64 * H, H) };
+        let status =
+            unsafe { ffi::do_step::<M>(self.c, "fmi2DoStep", k as f64 * H, H, Ok(()), |_| ()) };
         assert_eq!(status, FMI2_OK, "step {k}");
     }
 
@@ -143,7 +164,7 @@ impl<M: Model> Instance<M> {
         let mut out = self.values();
         let mut t = f64::NAN;
         // SAFETY: a live instance, one value.
-        let s = unsafe { ffi::get_real_status::<M>(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        let s = unsafe { fmi2::get_real_status::<M>(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
         assert_eq!(s, FMI2_OK);
         out.push(t.to_bits());
         out
@@ -154,39 +175,43 @@ impl<M: Model> Instance<M> {
         let mut out = Vec::new();
         for v in M::variables() {
             // SAFETY (each arm): a live instance, one value.
-            let bits = unsafe {
-                match v.ty {
-                    Type::Real { .. } => {
-                        let mut x = f64::NAN;
-                        let s = ffi::get::<M, f64>(
-                            self.c,
-                            "fmi2GetReal",
-                            &v.vr,
-                            1,
-                            &mut x,
-                            Value::Real(0.0),
-                            |v| if let Value::Real(x) = v { x } else { f64::NAN },
-                        );
-                        assert_eq!(s, FMI2_OK, "{}", v.name);
-                        x.to_bits()
+            let bits =
+                unsafe {
+                    match v.ty {
+                        Type::Real { .. } => {
+                            let mut x = f64::NAN;
+                            let s = ffi::get::<M, f64>(
+                                self.c,
+                                "fmi2GetReal",
+                                &v.vr,
+                                1,
+                                &mut x,
+                                1,
+                                Value::Real(0.0),
+                                |v| if let Value::Real(x) = v { x } else { f64::NAN },
+                            );
+                            assert_eq!(s, FMI2_OK, "{}", v.name);
+                            x.to_bits()
+                        }
+                        Type::Choice { .. } | Type::Integer { .. } | Type::Boolean => {
+                            let (kind, call) = match v.ty {
+                                Type::Boolean => (Value::Boolean(false), "fmi2GetBoolean"),
+                                _ => (Value::Integer(0), "fmi2GetInteger"),
+                            };
+                            let mut i = -1;
+                            let s =
+                                ffi::get::<M, i32>(self.c, call, &v.vr, 1, &mut i, 1, kind, |v| {
+                                    match v {
+                                        Value::Integer(i) => i,
+                                        Value::Boolean(b) => i32::from(b),
+                                        Value::Real(_) => -1,
+                                    }
+                                });
+                            assert_eq!(s, FMI2_OK, "{}", v.name);
+                            i as u64
+                        }
                     }
-                    Type::Choice { .. } | Type::Integer { .. } | Type::Boolean => {
-                        let (kind, call) = match v.ty {
-                            Type::Boolean => (Value::Boolean(false), "fmi2GetBoolean"),
-                            _ => (Value::Integer(0), "fmi2GetInteger"),
-                        };
-                        let mut i = -1;
-                        let s =
-                            ffi::get::<M, i32>(self.c, call, &v.vr, 1, &mut i, kind, |v| match v {
-                                Value::Integer(i) => i,
-                                Value::Boolean(b) => i32::from(b),
-                                Value::Real(_) => -1,
-                            });
-                        assert_eq!(s, FMI2_OK, "{}", v.name);
-                        i as u64
-                    }
-                }
-            };
+                };
             out.push(bits);
         }
         out
@@ -195,13 +220,19 @@ impl<M: Model> Instance<M> {
     fn get_state(&self) -> Fmi2FmuState {
         let mut s: Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: a live instance, a writable slot.
-        assert_eq!(unsafe { ffi::get_fmu_state::<M>(self.c, &mut s) }, FMI2_OK);
+        assert_eq!(
+            unsafe { ffi::get_fmu_state::<M>(self.c, "fmi2GetFMUstate", &mut s) },
+            FMI2_OK
+        );
         s
     }
 
     fn set_state(&self, s: Fmi2FmuState) {
         // SAFETY: a live instance and one of its states.
-        assert_eq!(unsafe { ffi::set_fmu_state::<M>(self.c, s) }, FMI2_OK);
+        assert_eq!(
+            unsafe { ffi::set_fmu_state::<M>(self.c, "fmi2SetFMUstate", s) },
+            FMI2_OK
+        );
     }
 
     fn serialize(&self, s: Fmi2FmuState) -> Vec<u8> {
@@ -209,12 +240,23 @@ impl<M: Model> Instance<M> {
         // SAFETY: a live instance, one of its states, writable outputs of the stated size.
         unsafe {
             assert_eq!(
-                ffi::serialized_fmu_state_size::<M>(self.c, s, &mut size),
+                ffi::serialized_fmu_state_size::<M>(
+                    self.c,
+                    "fmi2SerializedFMUstateSize",
+                    s,
+                    &mut size
+                ),
                 FMI2_OK
             );
             let mut bytes = vec![0u8; size];
             assert_eq!(
-                ffi::serialize_fmu_state::<M>(self.c, s, bytes.as_mut_ptr().cast(), size),
+                ffi::serialize_fmu_state::<M>(
+                    self.c,
+                    "fmi2SerializeFMUstate",
+                    s,
+                    bytes.as_mut_ptr().cast(),
+                    size
+                ),
                 FMI2_OK
             );
             bytes
@@ -225,7 +267,13 @@ impl<M: Model> Instance<M> {
         let mut s: Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: a live instance, `bytes.len()` readable bytes, a writable slot.
         let status = unsafe {
-            ffi::deserialize_fmu_state::<M>(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
+            ffi::deserialize_fmu_state::<M>(
+                self.c,
+                "fmi2DeSerializeFMUstate",
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut s,
+            )
         };
         assert_eq!(status, FMI2_OK);
         s
@@ -234,7 +282,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep` from `t_k` must be refused.
     fn refuses_step(&self, k: usize, what: &str) {
         // SAFETY: a live instance.
-        let status = unsafe { ffi::do_step::<M>(self.c, k as f64 * H, H) };
+        let status =
+            unsafe { ffi::do_step::<M>(self.c, "fmi2DoStep", k as f64 * H, H, Ok(()), |_| ()) };
         assert_eq!(status, FMI2_ERROR, "{what}: a step from {} s", k as f64 * H);
     }
 }
@@ -242,7 +291,7 @@ impl<M: Model> Instance<M> {
 impl<M: Model> Drop for Instance<M> {
     fn drop(&mut self) {
         // SAFETY: the live instance, freed once (with the states it still holds).
-        unsafe { ffi::free_instance::<M>(self.c) };
+        unsafe { ffi::free_instance::<M>(self.c, "fmi2FreeInstance") };
     }
 }
 

@@ -1,5 +1,6 @@
-//! The byte format of a serialized FMU state (`fmi2SerializeFMUstate`), versioned and
-//! checked on load:
+//! The byte format of a serialized FMU state (`fmi2SerializeFMUstate`,
+//! `fmi3SerializeFMUState`: one format for both standards, as the GUID is the
+//! instantiation token), versioned and checked on load:
 //!
 //! ```text
 //! "crane-fmu-state\0"          16 bytes, magic
@@ -21,12 +22,16 @@ use crate::table::{Type, Value};
 /// Version of the byte format this library writes and reads.
 pub const FORMAT_VERSION: u32 = 1;
 const MAGIC: &[u8; 16] = b"crane-fmu-state\0";
-const STATES: [State; 5] = [
+/// The states by their index in the format (the Model Exchange modes came after the
+/// first version and took the next indices, so older bytes read the same).
+const STATES: [State; 7] = [
     State::Instantiated,
     State::InitializationMode,
     State::StepComplete,
     State::Terminated,
     State::Error,
+    State::EventMode,
+    State::ContinuousTimeMode,
 ];
 
 /// The bytes of `snapshot`.
@@ -188,7 +193,10 @@ mod tests {
 
     /// An instance in step complete after two steps, with every kind of value set.
     fn stepped(stop: Option<f64>) -> Snapshot<TestModel> {
-        let mut i = Instance::<TestModel>::new();
+        let mut i = Instance::<TestModel>::new(
+            crate::instance::Standard::Fmi2,
+            crate::instance::Interface::CoSimulation,
+        );
         i.set(&[0, 1, 4, 5], |k| {
             [
                 Value::Real(3.0),
@@ -283,7 +291,7 @@ mod tests {
         // variables in table order (p, q, u, mode, flag), then y, steps, initialised.
         type Edit = fn(&mut Vec<f64>);
         let cases: [(Edit, &str); 13] = [
-            (|w| w[0] = 5.0, "invalid state index 5"),
+            (|w| w[0] = 7.0, "invalid state index 7"),
             (|w| w[0] = 1.5, "invalid state index 1.5"),
             (|w| w[0] = -1.0, "invalid state index -1"),
             (|w| w[1] = f64::NAN, "invalid time"),
