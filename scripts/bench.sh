@@ -38,6 +38,12 @@ cargo bench --quiet -p crane-fmu-tests --bench fmi_overhead 2>&1 | results
 medians doStep
 medians exchange
 
+step "FMI 3.0 vs FMI 2.0 doStep, Model Exchange derivatives vs direct: cargo bench -p crane-fmu-tests --bench fmi3_overhead"
+cargo bench --quiet -p crane-fmu-tests --bench fmi3_overhead 2>&1 | results
+medians doStep_plant_fmi3 "FMI 2.0"
+medians doStep_controller_fmi3 "FMI 2.0"
+medians derivatives direct
+
 step "plant step vs the C floor: cargo bench -p crane-fmu-tests --bench c_floor"
 cargo bench --quiet -p crane-fmu-tests --bench c_floor 2>&1 | results
 medians plant_step_1ms "C rk4 step (10 substeps)"

@@ -73,7 +73,7 @@ step "the benchmarks: built, and each criterion benchmark run once (scripts/benc
 # 4.4 min of a cold run here; scripts/bench.sh builds them so). link_flavour compares
 # with a host-linked build that only scripts/bench.sh packs: built, not run.
 cargo build --workspace --benches
-cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead --bench c_floor
+cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead --bench fmi3_overhead --bench c_floor
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh

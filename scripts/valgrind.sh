@@ -4,11 +4,14 @@
 #   - tests/src/bin/leak-cycles.rs: 1000 instantiate → run → free cycles and 1000
 #     FMU-state get/free cycles per FMU;
 #   - tests/src/bin/fuzz-calls.rs: 20,000 random calls of the fuzzer (hostile arguments,
-#     freed and foreign FMU states, double frees).
+#     freed and foreign FMU states, double frees);
+#   - tests/src/bin/fuzz3-calls.rs: 2,000 random calls on each of FMI 3.0 Co-Simulation
+#     (both FMUs), FMI 3.0 and FMI 2.0 Model Exchange (the plant), instances made and
+#     freed among them.
 # Each must end with 0 bytes definitely or indirectly lost and 0 errors (invalid reads
 # and writes included). Installs valgrind (Debian) if missing. Needs target/fmu/*.fmu
 # (scripts/package.sh).
-# Usage: scripts/valgrind.sh [cycles] [fuzz calls]
+# Usage: scripts/valgrind.sh [cycles] [fuzz calls] [fuzz3 calls per interface]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cycles=${1:-1000}
@@ -18,7 +21,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
 fi
-cargo build --quiet --release -p crane-fmu-tests --bin leak-cycles --bin fuzz-calls
+cargo build --quiet --release -p crane-fmu-tests --bin leak-cycles --bin fuzz-calls --bin fuzz3-calls
 
 memcheck() {
   local name=$1; shift
@@ -39,4 +42,5 @@ memcheck() {
 
 memcheck leak-cycles target/release/leak-cycles "$cycles"
 memcheck fuzz target/release/fuzz-calls "$calls"
+memcheck fuzz3 target/release/fuzz3-calls "${3:-2000}"
 echo "valgrind: clean"

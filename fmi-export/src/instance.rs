@@ -410,12 +410,17 @@ impl<M: Model> Instance<M> {
     /// states and inputs.
     #[inline]
     pub fn get_derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
-        self.check_len(
-            dx.len(),
-            "the derivative vector",
-            self.continuous_states().len(),
-        )?;
-        self.sim.model.derivatives(self.sim.time, dx)
+        let states = self.continuous_states();
+        self.check_len(dx.len(), "the derivative vector", states.len())?;
+        self.sim.model.derivatives(self.sim.time, dx)?;
+        // NaN never leaves with OK: a state far out (finite, but 1e300) can overflow.
+        match states.iter().zip(dx.iter()).find(|(_, d)| !d.is_finite()) {
+            Some((s, d)) => Err(format!(
+                "{} = {d} is not finite at time {} (the states are too large)",
+                s.derivative, self.sim.time
+            )),
+            None => Ok(()),
+        }
     }
 
     /// `…GetNominalsOfContinuousStates`.
@@ -453,7 +458,20 @@ impl<M: Model> Instance<M> {
             return Ok(Value::Real(self.sim.time));
         }
         let v = self.variable(vr, kind)?;
-        Ok((v.get)(&self.sim.model))
+        let value = (v.get)(&self.sim.model);
+        // NaN never leaves with OK: a value the model computes (not one the host set)
+        // that is not finite is refused, named (a Model Exchange importer may set
+        // states so far out that the disturbances overflow).
+        if let Value::Real(x) = value
+            && !x.is_finite()
+            && matches!(
+                v.causality,
+                Causality::Output | Causality::Local | Causality::CalculatedParameter
+            )
+        {
+            return Err(not_finite(v.name, x));
+        }
+        Ok(value)
     }
 
     /// Whether `value` may be written to `vr` now: the standard's per-variable rules
@@ -536,6 +554,11 @@ impl<M: Model> Instance<M> {
         self.sim.time = t + h;
         Ok(())
     }
+}
+
+#[cold]
+fn not_finite(name: &str, x: f64) -> String {
+    format!("{name} = {x} is not finite: the model's state is out of its range")
 }
 
 #[cold]

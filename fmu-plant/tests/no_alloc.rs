@@ -1,7 +1,8 @@
 //! No heap allocation on the plant FMU's step path: 10,000 cycles of `fmi2SetReal(F)`,
 //! `fmi2DoStep`, `fmi2GetReal(outputs)` under a counting allocator (see
 //! `fmi-export/tests/support/step_path.rs`), ideal and as the deployment study's rig
-//! (`modelDescription/rig.ssv`: noisy, quantised sensors and the drive).
+//! (`modelDescription/rig.ssv`: noisy, quantised sensors and the drive); and 10,000
+//! Model Exchange evaluations (`fmi2SetContinuousStates`, `fmi2GetDerivatives`).
 
 #[path = "../../fmi-export/tests/support/step_path.rs"]
 mod step_path;
@@ -35,6 +36,16 @@ fn set_do_step_get_cycles_do_not_allocate() {
             "allocations in 10,000 set + doStep + get cycles with {parameters:?}"
         );
     }
+}
+
+#[test]
+fn model_exchange_set_states_get_derivatives_cycles_do_not_allocate() {
+    let (allocations, dx) = step_path::model_exchange_allocations::<PlantFmu>(10_000);
+    assert!(dx[3] < 0.0, "the swing falls back: {dx:?}");
+    assert_eq!(
+        allocations, 0,
+        "allocations in 10,000 set states + get derivatives"
+    );
 }
 
 #[test]

@@ -41,6 +41,17 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="rad" unit="rad" displayUnit="deg"/>
+    <Float64Type name="rad/s" unit="rad/s" displayUnit="deg/s"/>
+    <Float64Type name="s" unit="s"/>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="N/s" unit="N/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2" displayUnit="deg/s2"/>
     <Int32Type name="Disturbance" description="1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4" min="1" max="2"/>
   </TypeDefinitions>
   <LogCategories>
@@ -51,40 +62,40 @@
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="65535" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="M" valueReference="0" description="Cart mass M" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="1000000.0" start="24.0"/>
-    <Float64 name="m" valueReference="1" description="Payload mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="1000000.0" start="8.0"/>
-    <Float64 name="L" valueReference="2" description="Cable length L" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="1000.0" start="1.2"/>
-    <Float64 name="g" valueReference="3" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="0.01" max="1000.0" start="9.8"/>
+    <Float64 name="M" valueReference="0" description="Cart mass M" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0.001" max="1000000.0" start="24.0"/>
+    <Float64 name="m" valueReference="1" description="Payload mass m" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0.001" max="1000000.0" start="8.0"/>
+    <Float64 name="L" valueReference="2" description="Cable length L" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.01" max="1000.0" start="1.2"/>
+    <Float64 name="g" valueReference="3" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0.01" max="1000.0" start="9.8"/>
     <Int32 name="disturbance" valueReference="4" description="State-dependent disturbance model: 1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4" causality="parameter" variability="fixed" initial="exact" declaredType="Disturbance" min="1" max="2" start="1"/>
-    <Float64 name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0"/>
-    <Float64 name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0.0"/>
-    <Float64 name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down)" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.0"/>
-    <Float64 name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" start="0.0"/>
-    <Float64 name="h_max" valueReference="9" description="Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-7" max="0.01" start="0.0001"/>
-    <Float64 name="F" valueReference="10" description="Force on the cart, held over the step" causality="input" variability="continuous" unit="N" start="0.0"/>
-    <Float64 name="d1_ext" valueReference="11" description="External matched disturbance on the cart" causality="input" variability="continuous" unit="N" start="0.0"/>
-    <Float64 name="d2_ext" valueReference="12" description="External mismatched disturbance on the swing" causality="input" variability="continuous" unit="N.m" start="0.0"/>
-    <Float64 name="x" valueReference="20" description="Cart position" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="v" valueReference="21" description="Cart velocity" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="theta" valueReference="22" description="Swing angle (0 = hanging down)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="omega" valueReference="23" description="Swing rate" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
-    <Float64 name="F_applied" valueReference="24" description="Force integrated over the last step, through the drive if set (0 before the first)" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="d1" valueReference="25" description="Total matched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them)" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="x_resolution" valueReference="30" description="Encoder resolution of x_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" max="1.0" start="0.0"/>
-    <Float64 name="theta_resolution" valueReference="31" description="Resolution of theta_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
-    <Float64 name="x_noise" valueReference="32" description="Standard deviation of the Gaussian noise on x_meas" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" max="1.0" start="0.0"/>
-    <Float64 name="theta_noise" valueReference="33" description="Standard deviation of the Gaussian noise on theta_meas" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.0"/>
+    <Float64 name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" start="0.0"/>
+    <Float64 name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" start="0.0"/>
+    <Float64 name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="0.0"/>
+    <Float64 name="h_max" valueReference="9" description="Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="1e-7" max="0.01" start="0.0001"/>
+    <Float64 name="F" valueReference="10" description="Force on the cart, held over the step" causality="input" variability="continuous" declaredType="N" start="0.0"/>
+    <Float64 name="d1_ext" valueReference="11" description="External matched disturbance on the cart" causality="input" variability="continuous" declaredType="N" start="0.0"/>
+    <Float64 name="d2_ext" valueReference="12" description="External mismatched disturbance on the swing" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
+    <Float64 name="x" valueReference="20" description="Cart position" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="v" valueReference="21" description="Cart velocity" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="theta" valueReference="22" description="Swing angle (0 = hanging down)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
+    <Float64 name="omega" valueReference="23" description="Swing rate" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="F_applied" valueReference="24" description="Force integrated over the last step, through the drive if set (0 before the first)" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
+    <Float64 name="d1" valueReference="25" description="Total matched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
+    <Float64 name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="N.m"/>
+    <Float64 name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
+    <Float64 name="x_resolution" valueReference="30" description="Encoder resolution of x_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="theta_resolution" valueReference="31" description="Resolution of theta_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="x_noise" valueReference="32" description="Standard deviation of the Gaussian noise on x_meas" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="theta_noise" valueReference="33" description="Standard deviation of the Gaussian noise on theta_meas" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="0.0" max="1.0" start="0.0"/>
     <Int32 name="noise_seed" valueReference="34" description="Seed of the sensor noise: the same seed gives the same run" causality="parameter" variability="fixed" initial="exact" min="0" max="2147483647" start="1"/>
-    <Float64 name="tau_drive" valueReference="35" description="Time constant of the drive&apos;s first-order lag between F and the applied force (0: none)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="10.0" start="0.0"/>
-    <Float64 name="F_drive_max" valueReference="36" description="Drive saturation |F_applied| &lt;= F_drive_max (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000000.0" start="0.0"/>
-    <Float64 name="dF_drive_max" valueReference="37" description="Drive rate limit on the applied force (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/s" min="0.0" max="1000000000000.0" start="0.0"/>
-    <Float64 name="der(x)" valueReference="40" description="Model Exchange: time derivative of x (= v)" causality="local" variability="continuous" initial="calculated" unit="m/s" derivative="20"/>
-    <Float64 name="der(v)" valueReference="41" description="Model Exchange: time derivative of v, the cart&apos;s acceleration" causality="local" variability="continuous" initial="calculated" unit="m/s2" derivative="21"/>
-    <Float64 name="der(theta)" valueReference="42" description="Model Exchange: time derivative of theta (= omega)" causality="local" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s" derivative="22"/>
-    <Float64 name="der(omega)" valueReference="43" description="Model Exchange: time derivative of omega, the swing&apos;s angular acceleration" causality="local" variability="continuous" initial="calculated" unit="rad/s2" displayUnit="deg/s2" derivative="23"/>
+    <Float64 name="tau_drive" valueReference="35" description="Time constant of the drive&apos;s first-order lag between F and the applied force (0: none)" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="F_drive_max" valueReference="36" description="Drive saturation |F_applied| &lt;= F_drive_max (0: none)" causality="parameter" variability="fixed" initial="exact" declaredType="N" min="0.0" max="1000000000.0" start="0.0"/>
+    <Float64 name="dF_drive_max" valueReference="37" description="Drive rate limit on the applied force (0: none)" causality="parameter" variability="fixed" initial="exact" declaredType="N/s" min="0.0" max="1000000000000.0" start="0.0"/>
+    <Float64 name="der(x)" valueReference="40" description="Model Exchange: time derivative of x (= v)" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="20"/>
+    <Float64 name="der(v)" valueReference="41" description="Model Exchange: time derivative of v, the cart&apos;s acceleration" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="21"/>
+    <Float64 name="der(theta)" valueReference="42" description="Model Exchange: time derivative of theta (= omega)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="22"/>
+    <Float64 name="der(omega)" valueReference="43" description="Model Exchange: time derivative of omega, the swing&apos;s angular acceleration" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="23"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies="20"/>

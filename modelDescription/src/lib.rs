@@ -286,6 +286,19 @@ fn typed<M>(
     let v3 = standard == Standard::Fmi3;
     let mut typed: Vec<(&str, String)> = Vec::new();
     let element = match v.ty {
+        // FMI 3.0: the unit through a declared type per unit (`<Float64Type>`, which
+        // carries unit and display unit), the form every FMI 3.0 importer reads; the
+        // `fmi` crate's (0.8) refuses `unit` on a `<Float64>` variable.
+        Type::Real {
+            unit: Some(unit),
+            min,
+            max,
+        } if v3 => {
+            typed.push(("declaredType", unit.into()));
+            typed.extend(min.map(|m| ("min", real(m))));
+            typed.extend(max.map(|m| ("max", real(m))));
+            "Float64"
+        }
         Type::Real { unit, min, max } => {
             if let Some(unit) = unit {
                 typed.push(("unit", unit.into()));
@@ -397,8 +410,16 @@ fn write_xml<M: Model>(
             _ => None,
         })
         .collect();
-    if !choices.is_empty() {
+    let real_types = if v3 { units } else { &[] };
+    if !choices.is_empty() || !real_types.is_empty() {
         x.open("TypeDefinitions", &[])?;
+        for unit in real_types {
+            let mut attributes = vec![("name", unit.name), ("unit", unit.name)];
+            if let Some((display, _)) = unit.display {
+                attributes.push(("displayUnit", display));
+            }
+            x.empty("Float64Type", &attributes)?;
+        }
         for (i, (name, items)) in choices.iter().enumerate() {
             if choices[..i].iter().any(|(n, _)| n == name) {
                 continue;

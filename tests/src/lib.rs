@@ -6,7 +6,9 @@
 
 pub mod batch;
 pub mod c_floor;
+pub mod fmi3;
 pub mod fuzz;
+pub mod fuzz3;
 pub mod host;
 pub mod standalone;
 pub mod standard;
@@ -81,7 +83,7 @@ pub struct Sample {
 /// The plant's outputs the controller reads, and the controller's inputs they feed: the
 /// sensors `x_meas`, `theta_meas` (equal to `x`, `theta` unless the plant's sensor
 /// parameters are set, as the reference runner's measurement is).
-const COUPLING: [(&str, &str); 5] = [
+pub(crate) const COUPLING: [(&str, &str); 5] = [
     ("x_meas", "x"),
     ("v", "v"),
     ("theta_meas", "theta"),

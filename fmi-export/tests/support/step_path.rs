@@ -231,3 +231,71 @@ pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
     cycle(states);
     live_bytes() - before
 }
+
+/// The heap allocations of `cycles` Model Exchange evaluations of model `M` (FMI 2.0
+/// entry points, as the exported ones forward them): set the states, get the
+/// derivatives, as an integrator does; and the last derivatives.
+#[allow(dead_code)] // the plant's test only: the controller has no Model Exchange
+pub fn model_exchange_allocations<M: Model>(cycles: usize) -> (u64, Vec<f64>) {
+    let callbacks = fmi::fmi2::CallbackFunctions::default();
+    let n = M::CONTINUOUS_STATES.len();
+    let guid = CString::new(fmi_export::guid::<M>()).unwrap();
+    // SAFETY: as in `initialised`; `c` is live until the free; the vectors hold `n`.
+    unsafe {
+        let c = fmi2::instantiate::<M>(
+            c"model-exchange".as_ptr(),
+            fmi2::FMI2_MODEL_EXCHANGE,
+            guid.as_ptr(),
+            (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
+            0,
+        );
+        assert!(!c.is_null());
+        drop(std::panic::take_hook());
+        let e = fmi2::experiment(0.0, 0, 0.0);
+        assert_eq!(
+            ffi::setup_experiment::<M>(c, "fmi2SetupExperiment", e),
+            FMI2_OK
+        );
+        assert_eq!(
+            ffi::enter_initialization_mode::<M>(c, "fmi2EnterInitializationMode", None),
+            FMI2_OK
+        );
+        assert_eq!(
+            ffi::transition::<M>(
+                c,
+                Call::ExitInitializationMode,
+                "fmi2ExitInitializationMode"
+            ),
+            FMI2_OK
+        );
+        assert_eq!(
+            ffi::transition::<M>(
+                c,
+                Call::EnterContinuousTimeMode,
+                "fmi2EnterContinuousTimeMode"
+            ),
+            FMI2_OK
+        );
+        let (mut x, mut dx) = (vec![0.0; n], vec![0.0; n]);
+        let before = allocated();
+        for k in 0..cycles {
+            x[0] = k as f64 * 1e-4;
+            x[n - 2] = 0.1;
+            assert_eq!(
+                ffi::set_continuous_states::<M>(c, "fmi2SetContinuousStates", x.as_ptr(), n),
+                FMI2_OK
+            );
+            let status = ffi::get_vector::<M>(
+                c,
+                Call::GetDerivatives,
+                "fmi2GetDerivatives",
+                dx.as_mut_ptr(),
+                n,
+            );
+            assert_eq!(status, FMI2_OK);
+        }
+        let allocations = allocated() - before;
+        ffi::free_instance::<M>(c, "fmi2FreeInstance");
+        (allocations, dx)
+    }
+}
