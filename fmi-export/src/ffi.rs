@@ -190,6 +190,7 @@ fn silence_panics() {
 /// # Safety
 /// `c` is null or an instance returned by [`instantiate`] for the same `M` and not
 /// freed.
+#[inline(always)]
 pub unsafe fn guard<M: Model>(
     c: *mut c_void,
     call: Call,

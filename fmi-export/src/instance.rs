@@ -128,6 +128,7 @@ pub enum Call {
 
 impl Call {
     /// Whether `standard` allows this call in `state` for an instance of `interface`.
+    #[inline]
     pub fn allowed_in(self, state: State, standard: Standard, interface: Interface) -> bool {
         use Interface::*;
         use Standard::*;
@@ -354,11 +355,12 @@ impl<M: Model> Instance<M> {
 
     /// Refuses a vector of `n` elements where the model has one per continuous state
     /// (or, for the event indicators, none).
+    #[inline]
     fn check_len(&self, n: usize, what: &str, expected: usize) -> Result<(), String> {
         if n == expected {
             Ok(())
         } else {
-            Err(format!("{what} has {n} elements; this FMU has {expected}"))
+            Err(wrong_length(n, what, expected))
         }
     }
 
@@ -414,13 +416,25 @@ impl<M: Model> Instance<M> {
         self.check_len(dx.len(), "the derivative vector", states.len())?;
         self.sim.model.derivatives(self.sim.time, dx)?;
         // NaN never leaves with OK: a state far out (finite, but 1e300) can overflow.
-        match states.iter().zip(dx.iter()).find(|(_, d)| !d.is_finite()) {
-            Some((s, d)) => Err(format!(
-                "{} = {d} is not finite at time {} (the states are too large)",
-                s.derivative, self.sim.time
-            )),
-            None => Ok(()),
+        if dx.iter().all(|d| d.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.not_finite_derivative(dx))
         }
+    }
+
+    #[cold]
+    fn not_finite_derivative(&self, dx: &[f64]) -> String {
+        let states = self.continuous_states();
+        let (s, d) = states
+            .iter()
+            .zip(dx)
+            .find(|(_, d)| !d.is_finite())
+            .map_or(("?", f64::NAN), |(s, d)| (s.derivative, *d));
+        format!(
+            "{s} = {d} is not finite at time {} (the states are too large)",
+            self.sim.time
+        )
     }
 
     /// `…GetNominalsOfContinuousStates`.
@@ -554,6 +568,11 @@ impl<M: Model> Instance<M> {
         self.sim.time = t + h;
         Ok(())
     }
+}
+
+#[cold]
+fn wrong_length(n: usize, what: &str, expected: usize) -> String {
+    format!("{what} has {n} elements; this FMU has {expected}")
 }
 
 #[cold]

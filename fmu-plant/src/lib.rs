@@ -471,8 +471,11 @@ impl Model for PlantFmu {
 
     #[inline]
     fn derivatives(&self, _t: f64, dx: &mut [f64]) -> Result<(), String> {
-        let d = self.derivative();
-        dx.copy_from_slice(&[d.x, d.v, d.theta, d.omega]);
+        // Four elements: checked by the caller against CONTINUOUS_STATES.
+        if let [x, v, theta, omega] = dx {
+            let d = self.derivative();
+            (*x, *v, *theta, *omega) = (d.x, d.v, d.theta, d.omega);
+        }
         Ok(())
     }
 

@@ -11,6 +11,7 @@ the plant's true state.
 """
 
 from dataclasses import dataclass
+import functools
 from pathlib import Path
 import shutil
 
@@ -141,6 +142,15 @@ def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=(), standard=2):
         controller.free()
     names = ["t", *SIGNALS, "F", "x_ref"]
     return np.rec.fromarrays(rows.T, names=names)
+
+
+@functools.cache
+def recorded(case, method, standard=2):
+    """`run_gauss_seidel(case, method, standard=standard)`, run once per test session
+    (several tests compare against the same run; never a benchmark's)."""
+    run = run_gauss_seidel(case, method, standard=standard)
+    run.flags.writeable = False
+    return run
 
 
 def metrics(t, x, theta, band, p_d=P_D):

@@ -11,7 +11,7 @@ from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 from conftest import FMU_DIR, packaged
-from crane_master import CASES, METHODS, run_gauss_seidel
+from crane_master import CASES, METHODS, recorded
 
 FMI3 = FMU_DIR / "fmi3"
 
@@ -59,8 +59,8 @@ def test_simulate_fmu_runs_every_new_fmu_and_interface(path, interface):
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("case", CASES)
 def test_the_fmi3_closed_loop_is_the_fmi2_one_bit_for_bit(case, method):
-    fmi2 = run_gauss_seidel(case, method, standard=2)
-    fmi3_run = run_gauss_seidel(case, method, standard=3)
+    fmi2 = recorded(case, method)
+    fmi3_run = recorded(case, method, standard=3)
     for name in fmi2.dtype.names:
         a, b = fmi2[name], fmi3_run[name]
         same = (a.view(np.uint64) == b.view(np.uint64)) | (np.isnan(a) & np.isnan(b))
@@ -80,7 +80,7 @@ def zero_order_hold(t, values, name):
 def recorded_loop():
     """The nominal case under the paper's law through the FMI 2.0 Co-Simulation FMUs:
     the force the controller applied at each t_k and the plant's state."""
-    return run_gauss_seidel("nominal", "proposed_eps0.1")
+    return recorded("nominal", "proposed_eps0.1")
 
 
 @pytest.mark.parametrize("standard", [2, 3])
@@ -130,3 +130,31 @@ def test_explicit_euler_converges_at_first_order(standard):
     print(f"FMI {standard}.0 Euler: errors {['%.3e' % e for e in errors]}, orders {['%.3f' % p for p in orders]}")
     for p in orders:
         assert 0.9 <= p <= 1.1, orders
+
+
+@pytest.mark.parametrize("model_identifier", ["fmu_plant", "fmu_controller"])
+def test_fmi3_serialized_states_continue_bit_identically(model_identifier):
+    from crane_master import Slave
+
+    s = Slave.load(model_identifier, "round-trip", standard=3)
+    try:
+        inputs = s.vr(["F"] if model_identifier == "fmu_plant" else ["x", "theta"])
+        outputs = s.vr(["x", "theta", "F_applied"] if model_identifier == "fmu_plant" else ["F", "x_ref"])
+        s.initialize(10.0)
+
+        def run(k0, n):
+            rows = []
+            for k in range(k0, k0 + n):
+                s.set(inputs, [10.0 * math.sin(k * 1e-3)] * len(inputs))
+                s.step(k * 1e-3, 1e-3)
+                rows.append(s.get(outputs))
+            return np.array(rows)
+
+        run(0, 500)
+        bytes_ = s.fmu.serializeFMUState(s.fmu.getFMUState())
+        first = run(500, 500)
+        s.fmu.setFMUState(s.fmu.deserializeFMUState(bytes_))
+        again = run(500, 500)
+        assert first.view(np.uint64).tolist() == again.view(np.uint64).tolist()
+    finally:
+        s.free()

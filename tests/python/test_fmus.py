@@ -60,11 +60,25 @@ def test_choices_are_integers_that_say_what_each_code_means(plant_fmu, controlle
 
 
 def test_model_structure_has_no_direct_feedthrough(plant_fmu, controller_fmu):
+    """The controller (Co-Simulation only): no output depends on an input. The plant's
+    XML also serves Model Exchange, where a state output depends on its state and the
+    others (F_applied = F there) on every known; its derivatives are listed."""
     for fmu in (plant_fmu, controller_fmu):
         md = read_model_description(fmu)
         outputs = [v for v in md.modelVariables if v.causality == "output"]
         assert [u.variable for u in md.outputs] == outputs
-        assert all(u.dependencies == [] for u in md.outputs)
+    controller = read_model_description(controller_fmu)
+    assert all(u.dependencies == [] for u in controller.outputs)
+    assert controller.modelExchange is None and controller.derivatives == []
+    plant = read_model_description(plant_fmu)
+    states = {u.variable.derivative.name: u.variable for u in plant.derivatives}
+    assert list(states) == ["x", "v", "theta", "omega"]
+    assert [u.variable.name for u in plant.derivatives] == ["der(x)", "der(v)", "der(theta)", "der(omega)"]
+    for u in plant.outputs:
+        if u.variable.name in states:
+            assert u.dependencies == [u.variable], u.variable.name
+        else:
+            assert u.dependencies is None, u.variable.name
 
 
 def force_step(plant_fmu, force, stop_time=5.0):

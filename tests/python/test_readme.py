@@ -31,7 +31,7 @@ def readme_variables(title):
     table = text[start: text.index("\n\n", text.index("| kind |", start))]
     names = set()
     for row in table.splitlines()[2:]:
-        names |= set(re.findall(r"`([A-Za-z_][A-Za-z0-9_]*)`", row.split("|")[2]))
+        names |= set(re.findall(r"`([A-Za-z_][A-Za-z0-9_]*(?:\([A-Za-z_]+\))?)`", row.split("|")[2]))
     return names
 
 
