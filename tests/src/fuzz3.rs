@@ -13,6 +13,7 @@
 //! output vector is finite; and the process survives. It counts the (function, state)
 //! pairs it visited: every pair of the tables is reached in a long enough run.
 
+use crate::fuzz::Rng;
 use crate::host::HOSTILE;
 use fmi::fmi2::binding::{self as b2, Fmi2Binding};
 use fmi::fmi3::binding::{self as b3, Fmi3Binding};
@@ -159,24 +160,13 @@ fn take_lines() -> Vec<String> {
     )
 }
 
-/// SplitMix64.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, percent: usize) -> bool {
-        self.below(100) < percent
-    }
+/// Draws for this fuzzer beside those of [`crate::fuzz`]'s generator.
+trait Draw {
     /// A real: mostly tame, sometimes hostile.
+    fn real(&mut self) -> f64;
+}
+
+impl Draw for Rng {
     fn real(&mut self) -> f64 {
         if self.chance(15) {
             HOSTILE[self.below(HOSTILE.len())]
