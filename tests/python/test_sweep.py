@@ -232,18 +232,13 @@ def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_completes(tmp_path):
     driver = subprocess.Popen(
         [PY, str(ROOT / "scripts" / "sweep.py"), str(spec), "--out", str(tmp_path / "out"),
          "--workers", "2", "--batch", str(BATCH), "--fmus", str(FMU_DIR)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+        # Ctrl-C as at a terminal, however the test suite was started: a shell without
+        # job control starts its background commands with SIGINT ignored, and Python
+        # then never raises KeyboardInterrupt (the sweep ran to its end).
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     wait_for_parts(tmp_path / "out" / "long" / "parts", 2, driver)
-    # Ctrl-C, and again if the first was lost (a signal that lands while Dask's own
-    # code runs can be swallowed: seen once on a loaded machine, where the sweep then
-    # ran to its end); the handler's merge takes well under the 3 s between presses.
-    for _ in range(10):
-        driver.send_signal(signal.SIGINT)
-        try:
-            driver.wait(timeout=3)
-            break
-        except subprocess.TimeoutExpired:
-            continue
+    driver.send_signal(signal.SIGINT)
     _, err = driver.communicate(timeout=120)
     assert driver.returncode == 130, err
     kept = results(tmp_path / "out", "long")
