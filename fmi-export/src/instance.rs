@@ -542,7 +542,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`.
+    /// `…DoStep`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         let expected = self.sim.time;
         let tolerance = TIME_TOLERANCE * expected.abs().max(1.0);

@@ -2,16 +2,23 @@
 //! model's variable table (quick-xml), the documentation page and icon ([`page`]), and
 //! packs the `.fmu` (zip).
 //!
-//! - GUID: [`fmi_export::guid`], the same function the library calls at
-//!   `fmi2Instantiate`, so XML and binary always agree.
-//! - `<CoSimulation>` lists only the capabilities that are true.
-//! - A choice (`Type::Choice`) is an `<Integer>` with `min="1"`, `max="n"` and a
-//!   `declaredType`; the descriptions of both give every code and its meaning (fmpy
+//! - One XML per standard ([`render_for`]): FMI 2.0 (`target/fmu/`) and FMI 3.0
+//!   (`target/fmu/fmi3/`), from the same table; both validate against the standards'
+//!   XSDs ([`validate_schema`]).
+//! - GUID / FMI 3.0 `instantiationToken`: [`fmi_export::guid`], the same function the
+//!   library calls at instantiation, so XML and binary always agree.
+//! - `<ModelExchange>` (for a model with continuous states) and `<CoSimulation>` list only
+//!   the capabilities that are true.
+//! - A choice (`Type::Choice`) is an `<Integer>` / `<Int32>` with `min="1"`, `max="n"` and
+//!   a `declaredType`; the descriptions of both give every code and its meaning (fmpy
 //!   shows the variable's). Not `<Enumeration>`: libcosim and Ecos skip those.
-//! - Units: SI base units; angles display in degrees.
-//! - `<ModelStructure>`: every output is a state of the FMU (Co-Simulation, no direct
-//!   feedthrough), so `<Outputs>` give `dependencies=""`; `<InitialUnknowns>` list the
-//!   outputs (initial = calculated) and depend on all knowns.
+//! - Units: SI base units; angles display in degrees (FMI 3.0: through one
+//!   `<Float64Type>` per unit).
+//! - `<ModelStructure>`: a Co-Simulation-only model's outputs are states of the FMU (no
+//!   direct feedthrough), so they give `dependencies=""`; with Model Exchange a state
+//!   output depends on its state and the others on every known (the plant's
+//!   `F_applied = F` there); `<Derivatives>` / `<ContinuousStateDerivative>` list the
+//!   `der(…)` variables; the initial unknowns are the outputs and the derivatives.
 //! - Packing is byte-reproducible: fixed entry order and timestamps, no wall clock.
 //! - Only portable libraries are packed: [`elf`] reads what a library needs and the
 //!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.
