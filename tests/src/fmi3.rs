@@ -1,6 +1,6 @@
 //! The FMI 3.0 FMUs (`target/fmu/fmi3/`) through the `fmi` crate's FMI 3 importer: the
 //! closed loop by Gauss–Seidel exactly as [`crate::closed_loop`] runs the FMI 2.0 ones,
-//! and the plant's Model Exchange interface integrated by an explicit scheme here.
+//! and the plant for Model Exchange (integrated by [`crate::model_exchange`]).
 
 use crate::{COUPLING, Run, Sample, check, law_and_epsilon};
 use crane::paper::{Case, Method};
@@ -133,25 +133,9 @@ pub fn closed_loop3(case: Case, method: Method, h: f64, steps: usize) -> Result<
     Ok(Run { samples, end: y })
 }
 
-/// An explicit scheme for the Model Exchange plant: classical RK4 or forward Euler.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Scheme {
-    /// Classical RK4, written as the Co-Simulation plant's integrator is.
-    Rk4,
-    /// Forward Euler.
-    Euler,
-}
-
-/// The FMI 3.0 plant under Model Exchange for load case `case`, integrated by `scheme`
-/// with `substeps` equal sub-steps per communication step `h`, the force `forces[k]`
-/// held over `[t_k, t_k + h)`; returns `(x, theta)` at every `t_k`, `k = 0 … len`.
-pub fn model_exchange3(
-    case: Case,
-    forces: &[f64],
-    h: f64,
-    substeps: usize,
-    scheme: Scheme,
-) -> Result<Vec<(f64, f64)>, String> {
+/// The FMI 3.0 plant for Model Exchange, load case `case` set, initialised and in
+/// Continuous-Time Mode, with the value reference of `F`.
+pub fn plant_me3(case: Case) -> Result<(InstanceME, u32), String> {
     let fmu = import3("fmu_plant");
     let mut me: InstanceME = check(
         "instantiate ME",
@@ -161,45 +145,29 @@ pub fn model_exchange3(
     check("enter init", me.enter_initialization_mode(None, 0.0, None))?;
     check("exit init", me.exit_initialization_mode())?;
     check("enter continuous time", me.enter_continuous_time_mode())?;
-    let mut x = [0.0; 4];
-    check("states", me.get_continuous_states(&mut x))?;
-    let force_in = [vr3(&fmu, "F")];
-    let dt = h / substeps as f64;
-    let mut out = vec![(x[0], x[2])];
-    let derivative = |me: &mut InstanceME, t: f64, s: &[f64; 4]| -> Result<[f64; 4], String> {
-        check("time", me.set_time(t))?;
-        check("states", me.set_continuous_states(s))?;
-        let mut d = [0.0; 4];
-        check("derivatives", me.get_continuous_state_derivatives(&mut d))?;
-        Ok(d)
-    };
-    for (k, &force) in forces.iter().enumerate() {
-        check("F", me.set_float64(&force_in, &[force]))?;
-        for j in 0..substeps {
-            let t = k as f64 * h + j as f64 * dt;
-            let advanced =
-                |s: &[f64; 4], c: f64, d: &[f64; 4]| [0, 1, 2, 3].map(|i| s[i] + c * d[i]);
-            x = match scheme {
-                Scheme::Euler => advanced(&x, dt, &derivative(&mut me, t, &x)?),
-                Scheme::Rk4 => {
-                    let k1 = derivative(&mut me, t, &x)?;
-                    let k2 = derivative(&mut me, t + 0.5 * dt, &advanced(&x, 0.5 * dt, &k1))?;
-                    let k3 = derivative(&mut me, t + 0.5 * dt, &advanced(&x, 0.5 * dt, &k2))?;
-                    let k4 = derivative(&mut me, t + dt, &advanced(&x, dt, &k3))?;
-                    [0, 1, 2, 3]
-                        .map(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
-                }
-            };
-            let (mut enter_event, mut terminate) = (false, false);
-            check(
-                "completed integrator step",
-                me.completed_integrator_step(true, &mut enter_event, &mut terminate),
-            )?;
-            if enter_event || terminate {
-                return Err(format!("an event at t = {t}: the plant has none"));
-            }
-        }
-        out.push((x[0], x[2]));
+    Ok((me, vr3(&fmu, "F")))
+}
+
+impl crate::model_exchange::Integrand for InstanceME {
+    fn states(&mut self, x: &mut [f64; 4]) -> Result<(), String> {
+        check("states", self.get_continuous_states(x)).map(drop)
     }
-    Ok(out)
+    fn force(&mut self, vr: u32, f: f64) -> Result<(), String> {
+        check("F", self.set_float64(&[vr], &[f])).map(drop)
+    }
+    fn derivative(&mut self, t: f64, x: &[f64; 4]) -> Result<[f64; 4], String> {
+        check("time", self.set_time(t))?;
+        check("states", self.set_continuous_states(x))?;
+        let mut d = [0.0; 4];
+        check("derivatives", self.get_continuous_state_derivatives(&mut d))?;
+        Ok(d)
+    }
+    fn completed(&mut self) -> Result<bool, String> {
+        let (mut event, mut terminate) = (false, false);
+        check(
+            "completed integrator step",
+            self.completed_integrator_step(true, &mut event, &mut terminate),
+        )?;
+        Ok(event || terminate)
+    }
 }

@@ -10,6 +10,7 @@ pub mod fmi3;
 pub mod fuzz;
 pub mod fuzz3;
 pub mod host;
+pub mod model_exchange;
 pub mod standalone;
 pub mod standard;
 
