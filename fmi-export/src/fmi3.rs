@@ -780,3 +780,129 @@ macro_rules! export_fmi3 {
         }
     };
 }
+
+#[cfg(test)]
+mod tests {
+    //! The FMI 3.0-only parts, in-process (the black-box suites in `tests/` drive the
+    //! exported functions of the packed libraries).
+    use super::*;
+    use crate::test_model::TestModel;
+
+    #[test]
+    fn version_and_the_refusals_of_co_simulation_arguments() {
+        // SAFETY: a static NUL-terminated string.
+        let version = unsafe { std::ffi::CStr::from_ptr(get_version()) };
+        assert_eq!(version.to_str(), Ok("3.0"));
+        assert_eq!(co_simulation_refusal(false, 0), None);
+        assert!(
+            co_simulation_refusal(true, 0)
+                .unwrap()
+                .contains("eventModeUsed = true")
+        );
+        let e = co_simulation_refusal(false, 1).unwrap();
+        assert!(e.starts_with("1 requiredIntermediateVariables"), "{e}");
+        assert_eq!(
+            experiment(1.0, false, 9.0),
+            Experiment {
+                start: 1.0,
+                stop: None
+            }
+        );
+        assert_eq!(experiment(1.0, true, 9.0).stop, Some(9.0));
+    }
+
+    fn instance() -> Fmi3Instance {
+        let token = std::ffi::CString::new(crate::guid::<TestModel>()).unwrap();
+        let args = Common {
+            name: c"fmi3-test".as_ptr(),
+            token: token.as_ptr(),
+            logging_on: false,
+            environment: std::ptr::null_mut(),
+            log: None,
+        };
+        // SAFETY: valid strings; no logger (NULL is allowed in FMI 3.0).
+        let c = unsafe {
+            instantiate::<TestModel>(
+                "fmi3InstantiateCoSimulation",
+                Ok(Interface::CoSimulation),
+                args,
+                None,
+            )
+        };
+        assert!(!c.is_null());
+        drop(std::panic::take_hook());
+        c
+    }
+
+    #[test]
+    fn n_values_must_match_and_step_outputs_must_not_be_null() {
+        use crate::table::Value;
+        let vr = [0u32];
+        let mut x = [0.0];
+        let xp = x.as_mut_ptr();
+        let (mut a, mut b, mut r, mut t) = (true, true, true, f64::NAN);
+        let (pa, pb, pr) = (&raw mut a, &raw mut b, &raw mut r);
+        let outputs = |last: *mut f64| StepOutputs {
+            event_handling_needed: pa,
+            terminate_simulation: pb,
+            early_return: pr,
+            last_successful_time: last,
+        };
+        let start = Some(experiment(0.0, false, 0.0));
+        // SAFETY: each `c` is live until its free; the arrays hold what the counts say.
+        unsafe {
+            let get = |c, n_values| {
+                ffi::get::<TestModel, f64>(
+                    c,
+                    "fmi3GetFloat64",
+                    vr.as_ptr(),
+                    1,
+                    xp,
+                    n_values,
+                    Value::Real(0.0),
+                    Value::real,
+                )
+            };
+            let c = instance();
+            assert_eq!(get(c, 2), ffi::ERROR, "nValues 2 for one scalar");
+            ffi::free_instance::<TestModel>(c, "fmi3FreeInstance");
+            let c = instance();
+            assert_eq!(get(c, 1), ffi::OK);
+            assert_eq!(*xp, 1.0, "p's start value");
+            let e = ffi::enter_initialization_mode::<TestModel>(
+                c,
+                "fmi3EnterInitializationMode",
+                start,
+            );
+            assert_eq!(e, ffi::OK);
+            let exit = ffi::transition::<TestModel>(
+                c,
+                Call::ExitInitializationMode,
+                "fmi3ExitInitializationMode",
+            );
+            assert_eq!(exit, ffi::OK);
+            assert_eq!(
+                do_step::<TestModel>(c, 0.0, 0.5, outputs(std::ptr::null_mut())),
+                ffi::ERROR
+            );
+            ffi::free_instance::<TestModel>(c, "fmi3FreeInstance");
+            let c = instance();
+            ffi::enter_initialization_mode::<TestModel>(c, "fmi3EnterInitializationMode", start);
+            ffi::transition::<TestModel>(
+                c,
+                Call::ExitInitializationMode,
+                "fmi3ExitInitializationMode",
+            );
+            assert_eq!(
+                do_step::<TestModel>(c, 0.0, 0.5, outputs(&raw mut t)),
+                ffi::OK
+            );
+            assert_eq!((*pa, *pb, *pr, t), (false, false, false, 0.5));
+            ffi::free_instance::<TestModel>(c, "fmi3FreeInstance");
+        }
+        assert_eq!(
+            ffi::writable(&[(std::ptr::null(), "earlyReturn")]),
+            Err("earlyReturn is NULL".into())
+        );
+    }
+}
