@@ -386,11 +386,11 @@ fn write_xml<M: Model>(
     }
     if model_exchange {
         let mut me = common.clone();
-        me.push(("completedIntegratorStepNotNeeded", "true"));
-        if v3 {
-            me.retain(|(k, _)| *k != "completedIntegratorStepNotNeeded");
-            me.push(("needsCompletedIntegratorStep", "false"));
-        }
+        me.push(if v3 {
+            ("needsCompletedIntegratorStep", "false")
+        } else {
+            ("completedIntegratorStepNotNeeded", "true")
+        });
         x.empty("ModelExchange", &me)?;
     }
     let mut cs = common;

@@ -4,7 +4,6 @@
 
 use crate::{COUPLING, Run, Sample, check, law_and_epsilon};
 use crane::paper::{Case, Method};
-use crane::plant::DisturbanceModel;
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::instance::{InstanceCS, InstanceME};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
@@ -35,10 +34,7 @@ pub fn vr3(fmu: &Fmi3Import, name: &str) -> u32 {
 /// Sets the plant parameters of `case` (`m`, `L`, `disturbance`) in `plant`.
 pub fn set_case<I: GetSet>(fmu: &Fmi3Import, plant: &mut I, case: Case) -> Result<(), String> {
     let c = case.plant();
-    let disturbance = match c.disturbance {
-        DisturbanceModel::None => 1,
-        DisturbanceModel::Paper => 2,
-    };
+    let disturbance = crate::disturbance_code(case);
     check(
         "plant parameters",
         plant.set_float64(

@@ -103,6 +103,14 @@ fn initialise(instance: &mut InstanceCS, t_end: Option<f64>) -> Result<(), Strin
     Ok(())
 }
 
+/// The plant FMU's `disturbance` code of `case`.
+pub fn disturbance_code(case: Case) -> i32 {
+    match case.plant().disturbance {
+        DisturbanceModel::None => 1,
+        DisturbanceModel::Paper => 2,
+    }
+}
+
 /// The controller FMU's `law` code and `epsilon` of `method`.
 pub fn law_and_epsilon(method: Method) -> (i32, f64) {
     match method {
@@ -131,10 +139,7 @@ fn configure(
             &[c.payload_mass, c.cable_length],
         ),
     )?;
-    let disturbance = match case.plant().disturbance {
-        DisturbanceModel::None => 1,
-        DisturbanceModel::Paper => 2,
-    };
+    let disturbance = disturbance_code(case);
     check(
         "disturbance",
         plant.set_integer(&[vr(plant_fmu, "disturbance")], &[disturbance]),

@@ -78,10 +78,7 @@ pub fn plant_me2(case: Case) -> Result<(InstanceME, u32), String> {
         fmu.instantiate_me("plant-me2", false, true),
     )?;
     let c = case.plant();
-    let disturbance = match c.disturbance {
-        crane::plant::DisturbanceModel::None => 1,
-        crane::plant::DisturbanceModel::Paper => 2,
-    };
+    let disturbance = crate::disturbance_code(case);
     check(
         "plant parameters",
         me.set_real(

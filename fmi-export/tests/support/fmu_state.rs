@@ -188,7 +188,7 @@ impl<M: Model> Instance<M> {
                                 &mut x,
                                 1,
                                 Value::Real(0.0),
-                                |v| if let Value::Real(x) = v { x } else { f64::NAN },
+                                Value::real,
                             );
                             assert_eq!(s, FMI2_OK, "{}", v.name);
                             x.to_bits()

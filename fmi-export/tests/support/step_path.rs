@@ -84,21 +84,15 @@ fn vr<M: Model>(name: &str) -> u32 {
         .vr
 }
 
-/// What the exported `fmi2GetReal` passes as `read`.
-fn real(v: Value) -> f64 {
-    match v {
-        Value::Real(x) => x,
-        _ => f64::NAN,
-    }
-}
-
-/// A new instance of model `M`, `parameters` (Real or Integer, by name) set, initialised
-/// at t = 0 (which may allocate); `callbacks` must outlive it.
+/// A new instance of model `M` for `fmu_type` (`fmi2CoSimulation`, `fmi2ModelExchange`),
+/// `parameters` (Real or Integer, by name) set, initialised at t = 0 (which may
+/// allocate); `callbacks` must outlive it.
 ///
 /// # Safety
 ///
 /// Free the result once with `ffi::free_instance::<M>`.
 unsafe fn initialised<M: Model>(
+    fmu_type: fmi2::Fmi2Type,
     parameters: &[(String, Value)],
     callbacks: &fmi::fmi2::CallbackFunctions,
 ) -> fmi2::Fmi2Component {
@@ -110,7 +104,7 @@ unsafe fn initialised<M: Model>(
     unsafe {
         let c = fmi2::instantiate::<M>(
             c"step-path".as_ptr(),
-            FMI2_CO_SIMULATION,
+            fmu_type,
             guid.as_ptr(),
             (&raw const *callbacks).cast::<Fmi2CallbackFunctions>(),
             0,
@@ -167,7 +161,7 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
     let h = 1e-3;
     // SAFETY: `c` is live until the free at the end; the arrays hold `I` and `O` values.
     unsafe {
-        let c = initialised::<M>(parameters, &callbacks);
+        let c = initialised::<M>(FMI2_CO_SIMULATION, parameters, &callbacks);
         let mut y = [0.0; O];
         let before = allocated();
         for k in 0..cycles {
@@ -194,7 +188,7 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
                 y.as_mut_ptr(),
                 O,
                 Value::Real(0.0),
-                real,
+                Value::real,
             );
             assert_eq!(status, FMI2_OK);
         }
@@ -214,7 +208,7 @@ pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
         // SAFETY: `c` is live until the free; `state` receives each new FMU state, which
         // the instance owns until it is freed.
         unsafe {
-            let c = initialised::<M>(&[], &callbacks);
+            let c = initialised::<M>(FMI2_CO_SIMULATION, &[], &callbacks);
             for _ in 0..states {
                 let mut state = std::ptr::null_mut();
                 assert_eq!(
@@ -239,35 +233,9 @@ pub fn bytes_left_by_free<M: Model>(states: usize) -> i64 {
 pub fn model_exchange_allocations<M: Model>(cycles: usize) -> (u64, Vec<f64>) {
     let callbacks = fmi::fmi2::CallbackFunctions::default();
     let n = M::CONTINUOUS_STATES.len();
-    let guid = CString::new(fmi_export::guid::<M>()).unwrap();
     // SAFETY: as in `initialised`; `c` is live until the free; the vectors hold `n`.
     unsafe {
-        let c = fmi2::instantiate::<M>(
-            c"model-exchange".as_ptr(),
-            fmi2::FMI2_MODEL_EXCHANGE,
-            guid.as_ptr(),
-            (&raw const callbacks).cast::<Fmi2CallbackFunctions>(),
-            0,
-        );
-        assert!(!c.is_null());
-        drop(std::panic::take_hook());
-        let e = fmi2::experiment(0.0, 0, 0.0);
-        assert_eq!(
-            ffi::setup_experiment::<M>(c, "fmi2SetupExperiment", e),
-            FMI2_OK
-        );
-        assert_eq!(
-            ffi::enter_initialization_mode::<M>(c, "fmi2EnterInitializationMode", None),
-            FMI2_OK
-        );
-        assert_eq!(
-            ffi::transition::<M>(
-                c,
-                Call::ExitInitializationMode,
-                "fmi2ExitInitializationMode"
-            ),
-            FMI2_OK
-        );
+        let c = initialised::<M>(fmi2::FMI2_MODEL_EXCHANGE, &[], &callbacks);
         assert_eq!(
             ffi::transition::<M>(
                 c,
