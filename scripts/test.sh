@@ -5,7 +5,8 @@
 # job's report rendered in Chromium (scripts/check-docs.sh), the Rust tests (cargo test,
 # including the black-box tests that load the .fmu files through the fmi importer:
 # conformance suite, fuzzer, panic safety, concurrency, the glibc floor), the benchmarks
-# built and each criterion benchmark run once, valgrind memcheck over both FMUs
+# built and each criterion benchmark run once, the instruction budgets of the FMUs' hot
+# calls (scripts/instructions.sh, callgrind), valgrind memcheck over both FMUs
 # (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
 # the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
 # (scripts/mutants.sh --list, which installs the pinned cargo-mutants) and the Python
@@ -75,6 +76,9 @@ step "the benchmarks: built, and each criterion benchmark run once (scripts/benc
 cargo build --workspace --benches
 cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead --bench fmi3_overhead --bench c_floor
 
+step "instruction budgets of the hot calls (callgrind; more than 3 % over a budget fails)"
+scripts/instructions.sh | tee -a "$log"
+
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh
 
@@ -93,4 +97,5 @@ step "pytest"
 # `set -o pipefail` has already stopped the script if a suite failed.
 awk '/^test result:/ { p += $4; f += $6 }
      /^[0-9]+ passed/ { p += $1 }
+     /^instruction budgets: / { p += $3; f += $5 }
      END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"

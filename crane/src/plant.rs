@@ -88,18 +88,35 @@ impl CraneParams {
     /// `(ẍ, θ̈)` from equations (1)–(2) solved for the accelerations.
     #[inline]
     pub fn accelerations(&self, s: &State, force: f64, d1: f64, d2: f64) -> (f64, f64) {
+        self.accelerations_with(self.reciprocals(), s, force, d1, d2)
+    }
+
+    /// `(1/L, 1/(m L))`: they do not depend on the state, so a step forms them once.
+    #[inline]
+    fn reciprocals(&self) -> (f64, f64) {
+        let (m, l) = (self.payload_mass, self.cable_length);
+        (1.0 / l, 1.0 / (m * l))
+    }
+
+    /// [`CraneParams::accelerations`] with the [`CraneParams::reciprocals`] given.
+    #[inline(always)]
+    fn accelerations_with(
+        &self,
+        (inv_l, inv_ml): (f64, f64),
+        s: &State,
+        force: f64,
+        d1: f64,
+        d2: f64,
+    ) -> (f64, f64) {
         let Self {
             cart_mass: big_m,
             payload_mass: m,
             cable_length: l,
             gravity: g,
         } = *self;
-        // One call for both (pure Rust, inlined): `f64::sin_cos` calls the C library's
-        // `sin` and `cos` one after the other, a third of the plant step's instructions.
+        // One call for both (pure Rust): `f64::sin_cos` calls the C library's `sin` and
+        // `cos` one after the other, a third of the plant step's instructions.
         let (sin, cos) = libm::sincos(s.theta);
-        // The reciprocals do not depend on the state: the CPU computes them while the
-        // sine and cosine are evaluated, off the critical path of the RK4 stages.
-        let (inv_l, inv_ml) = (1.0 / l, 1.0 / (m * l));
         let x_dd = (force + d1 + m * sin * (l * s.omega * s.omega + g * cos) - cos * d2 * inv_l)
             / (big_m + m * sin * sin);
         let theta_dd = (d2 * inv_ml - cos * x_dd - g * sin) * inv_l;
@@ -224,14 +241,18 @@ impl PlantConfig {
     /// and what a Model Exchange importer's integrator asks for).
     #[inline]
     pub fn derivative(&self, s: &State, force: f64, d1_ext: f64, d2_ext: f64) -> State {
-        let p = &self.params;
-        let (d1, d2) = self.disturbance.evaluate(p, s);
-        let (x_dd, theta_dd) = p.accelerations(s, force, d1 + d1_ext, d2 + d2_ext);
-        State {
-            x: s.v,
-            v: x_dd,
-            theta: s.omega,
-            omega: theta_dd,
+        self.rhs(d1_ext, d2_ext).derivative(s, force)
+    }
+
+    /// The right-hand side with the external disturbances `d1_ext`, `d2_ext` held.
+    #[inline]
+    fn rhs(&self, d1_ext: f64, d2_ext: f64) -> Rhs {
+        Rhs {
+            params: self.params,
+            reciprocals: self.params.reciprocals(),
+            disturbance: self.disturbance,
+            d1_ext,
+            d2_ext,
         }
     }
 
@@ -251,6 +272,103 @@ impl PlantConfig {
         finite_parameter("omega0", self.initial.omega)?;
         self.sensors.validate()?;
         self.drive.validate()
+    }
+}
+
+/// `(ẋ, v̇, θ̇, ω̇)` of (1), (2) in state `s` with `force` and the external disturbances,
+/// the reciprocals `1/L`, `1/(m L)` given.
+#[inline(always)]
+fn derivative(
+    p: &CraneParams,
+    reciprocals: (f64, f64),
+    disturbance: DisturbanceModel,
+    s: &State,
+    force: f64,
+    (d1_ext, d2_ext): (f64, f64),
+) -> State {
+    let (d1, d2) = disturbance.evaluate(p, s);
+    let (x_dd, theta_dd) = p.accelerations_with(reciprocals, s, force, d1 + d1_ext, d2 + d2_ext);
+    State {
+        x: s.v,
+        v: x_dd,
+        theta: s.omega,
+        omega: theta_dd,
+    }
+}
+
+/// The right-hand side of (1), (2) over one step, with what does not depend on the
+/// state formed once: the reciprocals `1/L`, `1/(m L)` and the external disturbances
+/// held over the step. (Formed in every stage, as the optimiser left them once the step
+/// had two loops, they cost 3.5 instructions a stage.)
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rhs {
+    params: CraneParams,
+    reciprocals: (f64, f64),
+    disturbance: DisturbanceModel,
+    d1_ext: f64,
+    d2_ext: f64,
+}
+
+impl Rhs {
+    /// `(ẋ, v̇, θ̇, ω̇)` in state `s` with the force `force`.
+    #[inline(always)]
+    fn derivative(&self, s: &State, force: f64) -> State {
+        let external = (self.d1_ext, self.d2_ext);
+        derivative(
+            &self.params,
+            self.reciprocals,
+            self.disturbance,
+            s,
+            force,
+            external,
+        )
+    }
+
+    /// `n` RK4 sub-steps of length `dt` from `s` with `force` held (no drive): the
+    /// paper's path, kept apart from the drive's so that nothing of the drive is in
+    /// its loop.
+    #[inline(always)]
+    fn integrate(&self, mut s: State, n: u32, dt: f64, force: f64) -> State {
+        for _ in 0..n {
+            s = self.rk4(&s, force, dt);
+        }
+        s
+    }
+
+    /// As [`Rhs::integrate`] with the command `force` through `drive`: the end state,
+    /// the drive after it, and the mean applied force.
+    #[inline(never)]
+    fn integrate_through(
+        &self,
+        mut s: State,
+        n: u32,
+        dt: f64,
+        force: f64,
+        mut drive: Drive,
+    ) -> (State, Drive, f64) {
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let f = drive.advance(force, dt);
+            s = self.rk4(&s, f, dt);
+            sum += f;
+        }
+        (s, drive, sum / f64::from(n))
+    }
+
+    /// One classical RK4 step of length `dt`. Inlined: as a call it costs a quarter
+    /// more instructions per sub-step.
+    #[inline(always)]
+    fn rk4(&self, s: &State, force: f64, dt: f64) -> State {
+        let k1 = self.derivative(s, force);
+        let k2 = self.derivative(&s.advanced(0.5 * dt, &k1), force);
+        let k3 = self.derivative(&s.advanced(0.5 * dt, &k2), force);
+        let k4 = self.derivative(&s.advanced(dt, &k3), force);
+        State {
+            x: s.x + dt / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            v: s.v + dt / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
+            theta: s.theta + dt / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
+            omega: s.omega + dt / 6.0 * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega),
+        }
     }
 }
 
@@ -276,8 +394,8 @@ pub struct PlantOutputs {
 pub struct Plant {
     config: PlantConfig,
     state: State,
-    d1_ext: f64,
-    d2_ext: f64,
+    /// The right-hand side, with the external disturbances held (`d1_ext`, `d2_ext`).
+    rhs: Rhs,
     sensors: Sensors,
     drive: Drive,
     outputs: PlantOutputs,
@@ -290,8 +408,7 @@ impl Plant {
         let mut plant = Self {
             config,
             state: config.initial,
-            d1_ext: 0.0,
-            d2_ext: 0.0,
+            rhs: config.rhs(0.0, 0.0),
             sensors: Sensors::new(config.sensors)?,
             drive: Drive::new(config.drive)?,
             outputs: PlantOutputs::default(),
@@ -314,8 +431,8 @@ impl Plant {
     /// Sets the external disturbances `d1_ext` [N] and `d2_ext` [N·m], held over the
     /// following steps.
     pub fn set_external_disturbance(&mut self, d1_ext: f64, d2_ext: f64) -> Result<(), Error> {
-        self.d1_ext = finite_input("d1_ext", d1_ext)?;
-        self.d2_ext = finite_input("d2_ext", d2_ext)?;
+        self.rhs.d1_ext = finite_input("d1_ext", d1_ext)?;
+        self.rhs.d2_ext = finite_input("d2_ext", d2_ext)?;
         let measured = (self.outputs.x_meas, self.outputs.theta_meas);
         self.outputs = self.outputs_at(self.outputs.f_applied, measured);
         Ok(())
@@ -348,21 +465,16 @@ impl Plant {
         finite_input("F", force)?;
         let n = self.substeps(h)?;
         let dt = h / f64::from(n);
-        let mut s = self.state;
-        let (mut drive, mut applied) = (self.drive, force);
-        if drive.params().is_ideal() {
-            for _ in 0..n {
-                s = self.rk4(&s, force, dt);
-            }
+        let (s, drive, applied) = if self.drive.params().is_ideal() {
+            (
+                self.rhs.integrate(self.state, n, dt, force),
+                self.drive,
+                force,
+            )
         } else {
-            let mut sum = 0.0;
-            for _ in 0..n {
-                let f = drive.advance(force, dt);
-                s = self.rk4(&s, f, dt);
-                sum += f;
-            }
-            applied = sum / f64::from(n);
-        }
+            self.rhs
+                .integrate_through(self.state, n, dt, force, self.drive)
+        };
         if !s.is_finite() {
             return Err(Error::Diverged {
                 what: "plant state",
@@ -380,12 +492,6 @@ impl Plant {
         self.sensors.measure(self.state.x, self.state.theta)
     }
 
-    /// `(ẋ, v̇, θ̇, ω̇)` in state `s`.
-    #[inline]
-    fn derivative(&self, s: &State, force: f64) -> State {
-        self.config.derivative(s, force, self.d1_ext, self.d2_ext)
-    }
-
     /// Puts the plant in state `s` (a Model Exchange importer's integrator owns the
     /// states); the outputs follow, the sensors are not read.
     pub fn set_state(&mut self, s: State) -> Result<(), Error> {
@@ -400,21 +506,6 @@ impl Plant {
         Ok(())
     }
 
-    /// One classical RK4 step of length `dt`.
-    #[inline]
-    fn rk4(&self, s: &State, force: f64, dt: f64) -> State {
-        let k1 = self.derivative(s, force);
-        let k2 = self.derivative(&s.advanced(0.5 * dt, &k1), force);
-        let k3 = self.derivative(&s.advanced(0.5 * dt, &k2), force);
-        let k4 = self.derivative(&s.advanced(dt, &k3), force);
-        State {
-            x: s.x + dt / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
-            v: s.v + dt / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
-            theta: s.theta + dt / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
-            omega: s.omega + dt / 6.0 * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega),
-        }
-    }
-
     fn outputs_at(&self, f_applied: f64, (x_meas, theta_meas): (f64, f64)) -> PlantOutputs {
         let (d1, d2) = self
             .config
@@ -423,8 +514,8 @@ impl Plant {
         PlantOutputs {
             state: self.state,
             f_applied,
-            d1: d1 + self.d1_ext,
-            d2: d2 + self.d2_ext,
+            d1: d1 + self.rhs.d1_ext,
+            d2: d2 + self.rhs.d2_ext,
             x_meas,
             theta_meas,
         }
@@ -440,8 +531,8 @@ impl Persist for Plant {
             s.v,
             s.theta,
             s.omega,
-            self.d1_ext,
-            self.d2_ext,
+            self.rhs.d1_ext,
+            self.rhs.d2_ext,
             y.f_applied,
             y.x_meas,
             y.theta_meas,
@@ -481,7 +572,7 @@ impl Persist for Plant {
             theta_meas,
         ] = values;
         self.state = State { x, v, theta, omega };
-        (self.d1_ext, self.d2_ext) = (d1_ext, d2_ext);
+        (self.rhs.d1_ext, self.rhs.d2_ext) = (d1_ext, d2_ext);
         (self.sensors, self.drive) = (sensors, drive);
         self.outputs = self.outputs_at(f_applied, (x_meas, theta_meas));
         Ok(())

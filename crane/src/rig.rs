@@ -127,6 +127,9 @@ impl SensorParams {
 pub struct Sensors {
     params: SensorParams,
     noise: Noise,
+    /// No noise and no quantisation: a reading is the true value (decided once, so
+    /// that exact sensors cost nothing per step).
+    exact: bool,
 }
 
 fn quantise(y: f64, resolution: f64) -> f64 {
@@ -141,15 +144,31 @@ impl Sensors {
     /// Refuses a negative or non-finite resolution or noise.
     pub fn new(params: SensorParams) -> Result<Self, Error> {
         params.validate()?;
+        let exact = [
+            params.x_resolution,
+            params.theta_resolution,
+            params.x_noise,
+            params.theta_noise,
+        ] == [0.0; 4];
         Ok(Self {
             params,
             noise: Noise::new(params.seed),
+            exact,
         })
     }
 
     /// `(x_meas, θ_meas)` of the true `x`, `θ`: one draw of each noise (none when its
     /// standard deviation is 0).
+    #[inline]
     pub fn measure(&mut self, x: f64, theta: f64) -> (f64, f64) {
+        if self.exact {
+            return (x, theta);
+        }
+        self.measure_rig(x, theta)
+    }
+
+    /// [`Sensors::measure`] of sensors that are not exact.
+    fn measure_rig(&mut self, x: f64, theta: f64) -> (f64, f64) {
         let p = self.params;
         let mut noisy = |y: f64, sigma: f64| {
             if sigma > 0.0 {

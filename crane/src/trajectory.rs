@@ -89,6 +89,15 @@ pub struct Reference {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trajectory {
     params: TrajectoryParams,
+    /// The terms of eq. (23) that do not depend on `t`, formed once with the same
+    /// operations in the same order (so every sample has the same bits as when each
+    /// was formed in it): `2 k_a`, `b`, `k_v² / (4 k_a)`, `P_d / 2`, `k_v / 2`. Two
+    /// divisions fewer per sample.
+    two_k_a: f64,
+    b: f64,
+    x_scale: f64,
+    half_p_d: f64,
+    half_k_v: f64,
 }
 
 /// `ln cosh z`, `tanh z` and `sech² z` from one exponential, `q = e^(−2|z|) ∈ (0, 1]`:
@@ -118,7 +127,15 @@ impl Trajectory {
     /// Refuses invalid parameters.
     pub fn new(params: TrajectoryParams) -> Result<Self, Error> {
         params.validate()?;
-        Ok(Self { params })
+        let TrajectoryParams { p_d, k_v, k_a, .. } = params;
+        Ok(Self {
+            params,
+            two_k_a: 2.0 * k_a,
+            b: 2.0 * p_d * k_a / (k_v * k_v),
+            x_scale: k_v * k_v / (4.0 * k_a),
+            half_p_d: 0.5 * p_d,
+            half_k_v: 0.5 * k_v,
+        })
     }
 
     /// The parameters.
@@ -127,16 +144,13 @@ impl Trajectory {
     }
 
     /// The smooth part of eq. (23), without the anti-sway term (`k_θ = 0`).
+    #[inline]
     pub fn smooth(&self, t: f64) -> Reference {
         let TrajectoryParams {
-            p_d,
-            k_v,
-            k_a,
-            epsilon,
-            ..
+            k_v, k_a, epsilon, ..
         } = self.params;
-        let a = 2.0 * k_a * t / k_v - epsilon;
-        let b = 2.0 * p_d * k_a / (k_v * k_v);
+        let b = self.b;
+        let a = self.two_k_a * t / k_v - epsilon;
         let c = a - b;
         let (ha, hc) = (Hyperbolic::of(a), Hyperbolic::of(c));
         // |a| − |a − b| is ±b exactly when a and a − b have the same sign: no cancellation.
@@ -147,8 +161,8 @@ impl Trajectory {
         };
         let ln_cosh_ratio = lead + ha.ln_cosh_tail - hc.ln_cosh_tail;
         Reference {
-            x: 0.5 * p_d + k_v * k_v / (4.0 * k_a) * ln_cosh_ratio,
-            v: 0.5 * k_v * (ha.tanh - hc.tanh),
+            x: self.half_p_d + self.x_scale * ln_cosh_ratio,
+            v: self.half_k_v * (ha.tanh - hc.tanh),
             a: k_a * (ha.sech2 - hc.sech2),
         }
     }
@@ -156,24 +170,53 @@ impl Trajectory {
     /// The wash-out time constant in force at `t`: `T_w` once the transfer is over
     /// (module docs), else 0 (the pure integral).
     pub fn washout_at(&self, t: f64) -> f64 {
+        self.at(t).washout
+    }
+
+    /// The smooth part at `t` and the wash-out in force then, from one evaluation of
+    /// the smooth part (the controller's step needs both).
+    #[inline]
+    pub fn at(&self, t: f64) -> Sample {
         let p = &self.params;
-        if p.theta_washout == 0.0 {
-            return 0.0;
-        }
-        let past_midpoint =
-            2.0 * p.k_a * t / p.k_v - p.epsilon > 2.0 * p.p_d * p.k_a / (p.k_v * p.k_v);
-        if past_midpoint && self.smooth(t).v.abs() <= 0.01 * p.k_v {
-            p.theta_washout
-        } else {
-            0.0
+        let smooth = self.smooth(t);
+        // Past the midpoint (a > b) and at rest; not even asked without a wash-out.
+        let over =
+            || self.two_k_a * t / p.k_v - p.epsilon > self.b && smooth.v.abs() <= 0.01 * p.k_v;
+        Sample {
+            smooth,
+            k_theta: p.k_theta,
+            washout: if p.theta_washout != 0.0 && over() {
+                p.theta_washout
+            } else {
+                0.0
+            },
         }
     }
 
     /// Eq. (23) in full: the smooth part plus `k_θ (∫θ, θ, θ̇)`, or with a wash-out in
     /// force `k_θ (I, İ, Ï)` (module docs); `theta_integral` is `∫θ` or `I`.
     pub fn reference(&self, t: f64, theta_integral: f64, theta: f64, omega: f64) -> Reference {
-        let s = self.smooth(t);
-        let (k, t_w) = (self.params.k_theta, self.washout_at(t));
+        self.at(t).reference(theta_integral, theta, omega)
+    }
+}
+
+/// The trajectory at one time: its smooth part and the wash-out in force then
+/// ([`Trajectory::at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The smooth part (`k_θ = 0`).
+    pub smooth: Reference,
+    /// The anti-sway gain `k_θ`.
+    pub k_theta: f64,
+    /// The wash-out time constant in force, `T_w` or 0 ([`Trajectory::washout_at`]).
+    pub washout: f64,
+}
+
+impl Sample {
+    /// Eq. (23) in full ([`Trajectory::reference`]).
+    #[inline]
+    pub fn reference(&self, theta_integral: f64, theta: f64, omega: f64) -> Reference {
+        let (s, k, t_w) = (self.smooth, self.k_theta, self.washout);
         let (rate, accel) = if t_w > 0.0 {
             let rate = theta - theta_integral / t_w;
             (rate, omega - rate / t_w)

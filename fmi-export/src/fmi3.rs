@@ -133,7 +133,32 @@ pub struct StepOutputs {
 /// # Safety
 /// `c` is null or a live instance of model `M`; the outputs are null or writable.
 pub unsafe fn do_step<M: Model>(c: Fmi3Instance, t: f64, h: f64, out: StepOutputs) -> Fmi3Status {
-    let check = ffi::writable(&[
+    // Four comparisons on the stepping path; the list that names the NULL one only when
+    // there is one.
+    let any_null = out.event_handling_needed.is_null()
+        || out.terminate_simulation.is_null()
+        || out.early_return.is_null()
+        || out.last_successful_time.is_null();
+    let check = if !any_null {
+        Ok(())
+    } else {
+        null_step_output(&out)
+    };
+    // SAFETY: forwarded contract; `done` runs only after `check` found no NULL.
+    unsafe {
+        ffi::do_step::<M>(c, "fmi3DoStep", t, h, check, |time| {
+            *out.event_handling_needed = false;
+            *out.terminate_simulation = false;
+            *out.early_return = false;
+            *out.last_successful_time = time;
+        })
+    }
+}
+
+/// The error naming the first NULL of `fmi3DoStep`'s output arguments.
+#[cold]
+fn null_step_output(out: &StepOutputs) -> Result<(), String> {
+    ffi::writable(&[
         (
             out.event_handling_needed.cast_const().cast(),
             "eventHandlingNeeded",
@@ -147,16 +172,7 @@ pub unsafe fn do_step<M: Model>(c: Fmi3Instance, t: f64, h: f64, out: StepOutput
             out.last_successful_time.cast_const().cast(),
             "lastSuccessfulTime",
         ),
-    ]);
-    // SAFETY: forwarded contract; `done` runs only after `check` found no NULL.
-    unsafe {
-        ffi::do_step::<M>(c, "fmi3DoStep", t, h, check, |time| {
-            *out.event_handling_needed = false;
-            *out.terminate_simulation = false;
-            *out.early_return = false;
-            *out.last_successful_time = time;
-        })
-    }
+    ])
 }
 
 /// `fmi3UpdateDiscreteStates`' output arguments.

@@ -455,23 +455,29 @@ impl<M: Model> Instance<M> {
     /// The variable of `vr` if it has the type of `kind`.
     #[inline]
     fn variable(&self, vr: u32, kind: Value) -> Result<&'static Variable<M>, String> {
+        self.lookup(vr, kind).ok_or_else(|| unknown(vr))
+    }
+
+    /// [`Instance::variable`], `None` for no such variable.
+    #[inline]
+    fn lookup(&self, vr: u32, kind: Value) -> Option<&'static Variable<M>> {
         self.rows
             .get(vr as usize)
             .and_then(|&row| M::variables().get(usize::from(row)))
             .filter(|v| same_type(v, kind))
-            .ok_or_else(|| unknown(vr))
     }
 
     /// `…Get*` of one value of the kind of `kind` (FMI 3.0: also the independent
     /// variable `time`).
+    #[inline]
     pub fn get(&self, vr: u32, kind: Value) -> Result<Value, String> {
-        if vr == crate::TIME_VALUE_REFERENCE
-            && self.standard == Standard::Fmi3
-            && matches!(kind, Value::Real(_))
-        {
-            return Ok(Value::Real(self.sim.time));
-        }
-        let v = self.variable(vr, kind)?;
+        // `time` is in no table (its value reference is above every table's): looked
+        // for only when the table has no such variable, off the path of every output.
+        let v = match self.lookup(vr, kind) {
+            Some(v) => v,
+            None if self.is_time(vr, kind) => return Ok(Value::Real(self.sim.time)),
+            None => return Err(unknown(vr)),
+        };
         let value = (v.get)(&self.sim.model);
         // NaN never leaves with OK: a value the model computes (not one the host set)
         // that is not finite is refused, named (a Model Exchange importer may set
@@ -486,6 +492,14 @@ impl<M: Model> Instance<M> {
             return Err(not_finite(v.name, x));
         }
         Ok(value)
+    }
+
+    /// Whether `vr` of `kind` is FMI 3.0's independent variable `time`.
+    #[cold]
+    fn is_time(&self, vr: u32, kind: Value) -> bool {
+        vr == crate::TIME_VALUE_REFERENCE
+            && self.standard == Standard::Fmi3
+            && matches!(kind, Value::Real(_))
     }
 
     /// Whether `value` may be written to `vr` now: the standard's per-variable rules

@@ -46,6 +46,7 @@ pub struct PlantFmu {
 impl PlantFmu {
     /// The outputs: the plant's after a Co-Simulation step; those of the current state
     /// before initialisation (the initial state) and under Model Exchange.
+    #[inline]
     fn outputs(&self) -> PlantOutputs {
         match &self.plant {
             Some(plant) if !self.model_exchange => *plant.outputs(),

@@ -181,6 +181,13 @@ impl Estimator {
         })
     }
 
+    /// Whether the velocities are measured ([`EstimatorChoice::Measured`]): the
+    /// estimate is then the measurement itself.
+    #[inline]
+    pub fn is_measured(&self) -> bool {
+        matches!(self.axes, Axes::Measured)
+    }
+
     /// The measurement the law sees at `t`: `y` itself with measured velocities, else
     /// the estimated `x, ẋ, θ, θ̇` (the `v`, `omega` of `y` ignored). On error nothing
     /// changes.

@@ -101,6 +101,7 @@ pub enum Law {
 }
 
 impl Controller for Law {
+    #[inline]
     fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
         match self {
             Law::TdeSmc(c) => c.sample(t, y),
@@ -131,6 +132,7 @@ impl Limited {
 }
 
 impl Controller for Limited {
+    #[inline]
     fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
         let mut out = self.law.sample(t, y)?;
         if let Some(f_max) = self.f_max {
@@ -164,7 +166,12 @@ pub struct Observed {
 }
 
 impl Controller for Observed {
+    #[inline]
     fn sample(&mut self, t: f64, y: &Measurement) -> Result<ControlOutput, Error> {
+        if self.estimator.is_measured() {
+            // Nothing to estimate and nothing to roll back (no copy on the paper's path).
+            return self.controller.sample(t, y);
+        }
         let before = self.estimator;
         let seen = self.estimator.estimate(t, y)?;
         self.controller

@@ -201,11 +201,11 @@ impl Controller for TdeSmc {
             }
             _ => n_hat,
         };
-        let t_w = self.trajectory.washout_at(t);
-        let theta_integral = mem.theta_integral.peek_washed_out(dt, y.theta, t_w);
-        let r = self
-            .trajectory
-            .reference(t, theta_integral, y.theta, y.omega);
+        let sample = self.trajectory.at(t);
+        let theta_integral = mem
+            .theta_integral
+            .peek_washed_out(dt, y.theta, sample.washout);
+        let r = sample.reference(theta_integral, y.theta, y.omega);
         // Eqs. (10), (11), (18).
         let e = y.x - r.x;
         let e_dot = y.v - r.v;
