@@ -6,7 +6,8 @@
 # including the black-box tests that load the .fmu files through the fmi importer:
 # conformance suite, fuzzer, panic safety, concurrency, the glibc floor), the benchmarks
 # built and each criterion benchmark run once, the instruction budgets of the FMUs' hot
-# calls (scripts/instructions.sh, callgrind), valgrind memcheck over both FMUs
+# calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and run under
+# wine against this machine's (scripts/check-windows.sh), valgrind memcheck over both FMUs
 # (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
 # the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
 # (scripts/mutants.sh --list, which installs the pinned cargo-mutants) and the Python
@@ -79,6 +80,9 @@ cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead 
 step "instruction budgets of the hot calls (callgrind; more than 3 % over a budget fails)"
 scripts/instructions.sh | tee -a "$log"
 
+step "Windows x64: the FMUs built for it and run under wine against this machine's (scripts/check-windows.sh)"
+scripts/check-windows.sh | tee -a "$log"
+
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh
 
@@ -97,5 +101,6 @@ step "pytest"
 # `set -o pipefail` has already stopped the script if a suite failed.
 awk '/^test result:/ { p += $4; f += $6 }
      /^[0-9]+ passed/ { p += $1 }
-     /^instruction budgets: / { p += $3; f += $5 }
+     /^(instruction budgets|platform .*): [0-9]+ passed, [0-9]+ failed$/ {
+       n = split($0, w, " "); p += w[n - 3]; f += w[n - 1] }
      END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"

@@ -22,7 +22,25 @@
  * i (Integer/Int32) or b (Boolean), applied before initialisation. Any status other than
  * OK stops the host with the call's name (exit 1). */
 #define _GNU_SOURCE
+#ifdef _WIN32
+/* Built by x86_64-w64-mingw32-gcc: the FMU's DLL from binaries/win64 (run under wine). */
+#include <windows.h>
+#define PLATFORM "win64"
+#define SUFFIX ".dll"
+static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
+static void *library_symbol(void *h, const char *name) {
+  return (void *)GetProcAddress((HMODULE)h, name);
+}
+static const char *library_error(void) { return "LoadLibraryA failed"; }
+#else
 #include <dlfcn.h>
+#define PLATFORM "linux64"
+#define SUFFIX ".so"
+/* RTLD_LOCAL: builds of the same FMU export the same names and must not meet. */
+static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *library_symbol(void *h, const char *name) { return dlsym(h, name); }
+static const char *library_error(void) { return dlerror(); }
+#endif
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -45,6 +63,8 @@
 
 #define H 1e-3
 #define MAX_ASSIGN 64
+
+static void usage(void);
 
 static void die(const char *what) {
   fprintf(stderr, "host: %s\n", what);
@@ -96,6 +116,12 @@ typedef struct {
   fmi2SetIntegerTYPE *set_integer;
   fmi2SetBooleanTYPE *set_boolean;
   fmi2DoStepTYPE *do_step;
+  fmi2GetFMUstateTYPE *get_state;
+  fmi2SetFMUstateTYPE *set_state;
+  fmi2FreeFMUstateTYPE *free_state;
+  fmi2SerializedFMUstateSizeTYPE *serialized_size;
+  fmi2SerializeFMUstateTYPE *serialize;
+  fmi2DeSerializeFMUstateTYPE *deserialize;
   fmi2NewDiscreteStatesTYPE *new_discrete_states;
   fmi2EnterContinuousTimeModeTYPE *enter_continuous;
   fmi2SetTimeTYPE *set_time;
@@ -126,10 +152,12 @@ typedef struct {
   int n_assign;
 } Config;
 
-static const char *FMU_NAME[2] = {"fmu_plant", "fmu_controller"};
+static const char *FMU_NAME[2] = {"fmu_plant", "fmu_controller"};  /* [0]: or fmu_panic */
+
+static void parse_assign(Config *c, const char *s);
 
 static void *sym(void *handle, const char *name) {
-  void *p = dlsym(handle, name);
+  void *p = library_symbol(handle, name);
   if (!p) {
     fprintf(stderr, "host: no symbol %s\n", name);
     exit(1);
@@ -163,12 +191,11 @@ static void read_description(const char *dir, char *guid, int *has_sensors) {
 static void load(Lib *lib, const char *build, int fmu) {
   char dir[4096], so[8192];
   snprintf(dir, sizeof dir, "%s/%s", build, FMU_NAME[fmu]);
-  snprintf(so, sizeof so, "%s/binaries/linux64/%s.so", dir, FMU_NAME[fmu]);
+  snprintf(so, sizeof so, "%s/binaries/" PLATFORM "/%s" SUFFIX, dir, FMU_NAME[fmu]);
   read_description(dir, lib->guid, &lib->has_sensors);
-  /* RTLD_LOCAL: builds of the same FMU export the same names and must not meet. */
-  void *h = dlopen(so, RTLD_NOW | RTLD_LOCAL);
+  void *h = open_library(so);
   if (!h) {
-    fprintf(stderr, "host: %s\n", dlerror());
+    fprintf(stderr, "host: %s: %s\n", so, library_error());
     exit(1);
   }
   lib->instantiate = sym(h, "fmi2Instantiate");
@@ -181,21 +208,32 @@ static void load(Lib *lib, const char *build, int fmu) {
   lib->set_integer = sym(h, "fmi2SetInteger");
   lib->set_boolean = sym(h, "fmi2SetBoolean");
   lib->do_step = sym(h, "fmi2DoStep");
+  lib->get_state = sym(h, "fmi2GetFMUstate");
+  lib->set_state = sym(h, "fmi2SetFMUstate");
+  lib->free_state = sym(h, "fmi2FreeFMUstate");
+  lib->serialized_size = sym(h, "fmi2SerializedFMUstateSize");
+  lib->serialize = sym(h, "fmi2SerializeFMUstate");
+  lib->deserialize = sym(h, "fmi2DeSerializeFMUstate");
   /* Only the newer builds have these: looked up when used. */
-  lib->new_discrete_states = dlsym(h, "fmi2NewDiscreteStates");
-  lib->enter_continuous = dlsym(h, "fmi2EnterContinuousTimeMode");
-  lib->set_time = dlsym(h, "fmi2SetTime");
-  lib->set_states = dlsym(h, "fmi2SetContinuousStates");
-  lib->get_derivatives = dlsym(h, "fmi2GetDerivatives");
-  lib->instantiate3 = dlsym(h, "fmi3InstantiateCoSimulation");
-  lib->free_instance3 = dlsym(h, "fmi3FreeInstance");
-  lib->enter_init3 = dlsym(h, "fmi3EnterInitializationMode");
-  lib->exit_init3 = dlsym(h, "fmi3ExitInitializationMode");
-  lib->set_float64 = dlsym(h, "fmi3SetFloat64");
-  lib->get_float64 = dlsym(h, "fmi3GetFloat64");
-  lib->set_int32 = dlsym(h, "fmi3SetInt32");
-  lib->set_boolean3 = dlsym(h, "fmi3SetBoolean");
-  lib->do_step3 = dlsym(h, "fmi3DoStep");
+  lib->new_discrete_states = library_symbol(h, "fmi2NewDiscreteStates");
+  lib->enter_continuous = library_symbol(h, "fmi2EnterContinuousTimeMode");
+  lib->set_time = library_symbol(h, "fmi2SetTime");
+  lib->set_states = library_symbol(h, "fmi2SetContinuousStates");
+  lib->get_derivatives = library_symbol(h, "fmi2GetDerivatives");
+  lib->instantiate3 = library_symbol(h, "fmi3InstantiateCoSimulation");
+  lib->free_instance3 = library_symbol(h, "fmi3FreeInstance");
+  lib->enter_init3 = library_symbol(h, "fmi3EnterInitializationMode");
+  lib->exit_init3 = library_symbol(h, "fmi3ExitInitializationMode");
+  lib->set_float64 = library_symbol(h, "fmi3SetFloat64");
+  lib->get_float64 = library_symbol(h, "fmi3GetFloat64");
+  lib->set_int32 = library_symbol(h, "fmi3SetInt32");
+  lib->set_boolean3 = library_symbol(h, "fmi3SetBoolean");
+  lib->do_step3 = library_symbol(h, "fmi3DoStep");
+}
+
+static void load_fmu_pair(Config *c, const char *build) {
+  load(&c->lib[0], build, 0);
+  load(&c->lib[1], build, 1);
 }
 
 static const fmi2CallbackFunctions CALLBACKS = {logger2, calloc, free, NULL, NULL};
@@ -294,9 +332,16 @@ static void record(const Config *c, int steps) {
 }
 
 static double now(void) {
+#ifdef _WIN32
+  LARGE_INTEGER count, frequency;
+  QueryPerformanceCounter(&count);
+  QueryPerformanceFrequency(&frequency);
+  return (double)count.QuadPart / (double)frequency.QuadPart;
+#else
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
+#endif
 }
 
 static volatile double sink;
@@ -338,6 +383,148 @@ static double time_floor(int steps) {
   return 1e9 * elapsed / steps;
 }
 
+/* FNV-1a over the bits of each double: the same digest means the same bits. */
+static uint64_t digest(uint64_t h, const double *v, int n) {
+  for (int i = 0; i < n; i++) {
+    uint64_t bits;
+    memcpy(&bits, &v[i], sizeof bits);
+    for (int b = 0; b < 8; b++) {
+      h ^= (bits >> (8 * b)) & 0xff;
+      h *= 0x100000001b3ULL;
+    }
+  }
+  return h;
+}
+
+/* Both FMUs' serialized states at one communication point, in one file: for each, its
+ * length (8 bytes, little-endian) and its bytes. */
+static void save_states(const Config *c, fmi2Component inst[2], const char *path) {
+  FILE *f = fopen(path, "wb");
+  if (!f) die("cannot write the state file");
+  for (int fmu = 0; fmu < 2; fmu++) {
+    const Lib *l = &c->lib[fmu];
+    fmi2FMUstate state = NULL;
+    size_t size = 0;
+    check2(l->get_state(inst[fmu], &state), "fmi2GetFMUstate");
+    check2(l->serialized_size(inst[fmu], state, &size), "fmi2SerializedFMUstateSize");
+    fmi2Byte *bytes = malloc(size);
+    if (!bytes) die("out of memory");
+    check2(l->serialize(inst[fmu], state, bytes, size), "fmi2SerializeFMUstate");
+    uint8_t length[8];
+    for (int b = 0; b < 8; b++) length[b] = (uint8_t)((uint64_t)size >> (8 * b));
+    if (fwrite(length, 1, 8, f) != 8 || fwrite(bytes, 1, size, f) != size) die("write failed");
+    free(bytes);
+    check2(l->free_state(inst[fmu], &state), "fmi2FreeFMUstate");
+  }
+  fclose(f);
+}
+
+static void load_states(const Config *c, fmi2Component inst[2], const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) die("cannot read the state file");
+  for (int fmu = 0; fmu < 2; fmu++) {
+    const Lib *l = &c->lib[fmu];
+    uint8_t length[8];
+    if (fread(length, 1, 8, f) != 8) die("the state file is short");
+    uint64_t size = 0;
+    for (int b = 0; b < 8; b++) size |= (uint64_t)length[b] << (8 * b);
+    fmi2Byte *bytes = malloc(size ? size : 1);
+    if (!bytes || fread(bytes, 1, size, f) != size) die("the state file is short");
+    fmi2FMUstate state = NULL;
+    check2(l->deserialize(inst[fmu], bytes, size, &state), "fmi2DeSerializeFMUstate");
+    check2(l->set_state(inst[fmu], state), "fmi2SetFMUstate");
+    check2(l->free_state(inst[fmu], &state), "fmi2FreeFMUstate");
+    free(bytes);
+  }
+  fclose(f);
+}
+
+/* The Gauss-Seidel closed loop from step `from` (0, or a loaded state's) to `steps`:
+ * prints the digest of every step's exchanged values (the plant's x_meas, v,
+ * theta_meas, omega, F_applied, x, theta and the controller's F) from step `split` on,
+ * and the last values in hexadecimal floating point. */
+static int cmd_run(int argc, char **argv) {
+  int steps = 20000, split = 0, i = 0;
+  const char *save = NULL, *load = NULL;
+  for (; i + 1 < argc && argv[i][0] == '-'; i += 2) {
+    if (!strcmp(argv[i], "--steps")) steps = atoi(argv[i + 1]);
+    else if (!strcmp(argv[i], "--split")) split = atoi(argv[i + 1]);
+    else if (!strcmp(argv[i], "--save")) save = argv[i + 1];
+    else if (!strcmp(argv[i], "--load")) load = argv[i + 1];
+    else usage();
+  }
+  if (i >= argc || split < 0 || split > steps) usage();
+  static Config c;
+  c.label = argv[i];
+  load_fmu_pair(&c, argv[i]);
+  for (i++; i < argc; i++) parse_assign(&c, argv[i]);
+  fmi2Component inst[2] = {start2(&c, 0, fmi2CoSimulation), start2(&c, 1, fmi2CoSimulation)};
+  const Lib *pl = &c.lib[0], *kl = &c.lib[1];
+  const fmi2ValueReference sensed[5] = {27, 21, 28, 23, 24}, truth[2] = {20, 22};
+  int from = 0;
+  if (load) {
+    load_states(&c, inst, load);
+    from = split;
+  }
+  uint64_t h = 0xcbf29ce484222325ULL;
+  double y[5], x_theta[2], force = 0.0;
+  for (int k = from; k < steps; k++) {
+    if (save && k == split) save_states(&c, inst, save);
+    double t = k * H;
+    check2(pl->get_real(inst[0], sensed, 5, y), "fmi2GetReal (plant)");
+    check2(kl->set_real(inst[1], CONTROLLER_IN, 5, y), "fmi2SetReal (controller)");
+    check2(kl->do_step(inst[1], t, H, fmi2True), "fmi2DoStep (controller)");
+    check2(kl->get_real(inst[1], &CONTROLLER_F, 1, &force), "fmi2GetReal (controller)");
+    check2(pl->set_real(inst[0], &PLANT_F, 1, &force), "fmi2SetReal (plant)");
+    check2(pl->do_step(inst[0], t, H, fmi2True), "fmi2DoStep (plant)");
+    check2(pl->get_real(inst[0], truth, 2, x_theta), "fmi2GetReal (plant)");
+    if (k >= split) {
+      h = digest(h, y, 5);
+      h = digest(h, x_theta, 2);
+      h = digest(h, &force, 1);
+    }
+  }
+  printf("steps %d..%d digest %016llx x %a theta %a F %a\n", split, steps,
+         (unsigned long long)h, x_theta[0], x_theta[1], force);
+  pl->free_instance(inst[0]);
+  kl->free_instance(inst[1]);
+  return 0;
+}
+
+/* The test-only panic FMU (tests/fmu-panic) of DIR/fmu_panic: its model panics in
+ * fmi2DoStep (trigger = 1); the call must return fmi2Error, the instance must then be
+ * freed without harm, and this host must go on (a second instance steps normally). */
+static int cmd_panic(int argc, char **argv) {
+  if (argc != 1) usage();
+  static Lib l;
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", argv[0]);
+  FMU_NAME[0] = "fmu_panic";
+  load(&l, dir, 0);
+  const fmi2ValueReference trigger = 0, y = 1;
+  fmi2Status status[2];
+  for (int attempt = 0; attempt < 2; attempt++) {
+    fmi2Component inst =
+        l.instantiate("fmu_panic", fmi2CoSimulation, l.guid, "", &CALLBACKS, fmi2False, fmi2False);
+    if (!inst) die("fmi2Instantiate returned NULL");
+    const double value = attempt == 0 ? 1.0 : 0.0;
+    check2(l.setup(inst, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    check2(l.enter_init(inst), "fmi2EnterInitializationMode");
+    check2(l.set_real(inst, &trigger, 1, &value), "fmi2SetReal (trigger)");
+    check2(l.exit_init(inst), "fmi2ExitInitializationMode");
+    status[attempt] = l.do_step(inst, 0.0, H, fmi2True);
+    if (attempt == 1) {
+      double steps = 0.0;
+      check2(l.get_real(inst, &y, 1, &steps), "fmi2GetReal (y)");
+      if (steps != 1.0) die("the second instance did not count its step");
+    }
+    l.free_instance(inst);
+  }
+  printf("panic in fmi2DoStep: status %d (fmi2Error = %d); a new instance then: status %d; "
+         "the host lives on\n", (int)status[0], (int)fmi2Error, (int)status[1]);
+  return status[0] == fmi2Error && status[1] == fmi2OK ? 0 : 1;
+}
+
 static int cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -362,7 +549,9 @@ static void parse_assign(Config *c, const char *s) {
 
 static void usage(void) {
   die("usage: host time [--rounds R] [--steps N] -- LABEL DIR [ASSIGN...] [-- ...]\n"
-      "       host count CALL FMU [--steps N] DIR [ASSIGN...]");
+      "       host count CALL FMU [--steps N] DIR [ASSIGN...]\n"
+      "       host run [--steps N] [--split K] [--save FILE | --load FILE] DIR [ASSIGN...]\n"
+      "       host panic DIR");
 }
 
 static int cmd_time(int argc, char **argv) {
@@ -379,8 +568,7 @@ static int cmd_time(int argc, char **argv) {
     if (i + 2 >= argc) usage();
     Config *c = &configs[n++];
     c->label = argv[i + 1];
-    load(&c->lib[0], argv[i + 2], 0);
-    load(&c->lib[1], argv[i + 2], 1);
+    load_fmu_pair(c, argv[i + 2]);
     for (i += 3; i < argc && strcmp(argv[i], "--"); i++) parse_assign(c, argv[i]);
   }
   if (n == 0 || rounds < 1 || steps < 1) usage();
@@ -419,8 +607,7 @@ static int cmd_count(int argc, char **argv) {
   }
   static Config c;
   c.label = argv[i];
-  load(&c.lib[0], argv[i], 0);
-  load(&c.lib[1], argv[i], 1);
+  load_fmu_pair(&c, argv[i]);
   for (i++; i < argc; i++) parse_assign(&c, argv[i]);
   if (!HAVE_CALLGRIND) die("built without valgrind/callgrind.h: nothing would be counted");
   record(&c, steps);
@@ -494,6 +681,8 @@ int main(int argc, char **argv) {
   if (argc < 2) usage();
   if (!strcmp(argv[1], "time")) return cmd_time(argc - 2, argv + 2);
   if (!strcmp(argv[1], "count")) return cmd_count(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "panic")) return cmd_panic(argc - 2, argv + 2);
   usage();
   return 2;
 }
