@@ -22,7 +22,7 @@ rounds=${2:-9}
 root=target/bench-builds
 ids=(fmu_plant fmu_controller)
 mkdir -p "$root" target/c-host
-cc -O2 -Wall -Wextra -Werror -Itests/c-host/include -o target/c-host/host tests/c-host/host.c -ldl -lm
+cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
 
 # assemble DIR LIBDIR XMLDIR: DIR/<id>/{modelDescription.xml,binaries/linux64/<id>.so}
 assemble() {

@@ -13,35 +13,18 @@
 # tests/c-host/wine/bcryptprimitives.c is a test-only stand-in put beside the host's .exe,
 # never packed or shipped.
 #
-# Installs what is missing (Debian: rustc-web, rust-web-src, gcc-mingw-w64-x86-64,
-# wine64); a tool that cannot be had stops the script with its name, never a skip.
+# The libraries come from scripts/build-windows.sh, which installs what is missing
+# (Debian: rustc-web, rust-web-src, gcc-mingw-w64-x86-64, wine64); a tool that cannot be
+# had stops the script with its name, never a skip.
 # Needs target/fmu and target/fmu-test (scripts/package.sh). Writes target/windows/.
 # Usage: scripts/check-windows.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-need=()
-[ -x /usr/bin/rustc ] && dpkg -s rustc-web >/dev/null 2>&1 || need+=(rustc-web)
-dpkg -s rust-web-src >/dev/null 2>&1 || need+=(rust-web-src)
-command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || need+=(gcc-mingw-w64-x86-64)
-[ -x /usr/lib/wine/wine64 ] || need+=(wine64)
-if [ ${#need[@]} -gt 0 ]; then
-  echo "installing ${need[*]}" >&2
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
-fi
-for tool in /usr/bin/rustc x86_64-w64-mingw32-gcc /usr/lib/wine/wine64; do
-  command -v "$tool" >/dev/null 2>&1 || { echo "check-windows: $tool is missing" >&2; exit 1; }
-done
-[ -d /usr/lib/rustlib/src/rust/library ] || { echo "check-windows: std's source (rust-web-src) is missing" >&2; exit 1; }
-echo "toolchain: $(/usr/bin/rustc --version) (rustc-web), $(x86_64-w64-mingw32-gcc --version | head -1)"
-
+scripts/build-windows.sh --wine
+[ -x /usr/lib/wine/wine64 ] || { echo "check-windows: wine64 is missing" >&2; exit 1; }
 out=target/windows
 built=target/cross/x86_64-pc-windows-gnu/ship
-RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=target/cross \
-  CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
-  cargo build --quiet -Zbuild-std=std,panic_unwind --target x86_64-pc-windows-gnu \
-  --profile ship -p fmu-plant -p fmu-controller -p fmu-panic
 
 rm -rf "$out"
 mkdir -p "$out/win" "$out/linux" "$out/states"
@@ -56,8 +39,8 @@ for id in fmu_plant fmu_controller fmu_panic; do
 done
 
 mkdir -p target/c-host
-cc -O2 -Wall -Wextra -Werror -Itests/c-host/include -o target/c-host/host tests/c-host/host.c -ldl -lm
-x86_64-w64-mingw32-gcc -O2 -Wall -Wextra -Werror -Itests/c-host/include -static \
+cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
+x86_64-w64-mingw32-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -static \
   -o "$out/host.exe" tests/c-host/host.c
 x86_64-w64-mingw32-gcc -O2 -shared -o "$out/bcryptprimitives.dll" \
   tests/c-host/wine/bcryptprimitives.c -ladvapi32

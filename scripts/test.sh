@@ -7,7 +7,9 @@
 # conformance suite, fuzzer, panic safety, concurrency, the glibc floor), the benchmarks
 # built and each criterion benchmark run once, the instruction budgets of the FMUs' hot
 # calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and run under
-# wine against this machine's (scripts/check-windows.sh), valgrind memcheck over both FMUs
+# wine against this machine's (scripts/check-windows.sh), the release with both platforms
+# (scripts/release.sh target/dist, checked by tests/python/test_release.py), valgrind
+# memcheck over both FMUs
 # (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
 # the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
 # (scripts/mutants.sh --list, which installs the pinned cargo-mutants) and the Python
@@ -82,6 +84,9 @@ scripts/instructions.sh | tee -a "$log"
 
 step "Windows x64: the FMUs built for it and run under wine against this machine's (scripts/check-windows.sh)"
 scripts/check-windows.sh | tee -a "$log"
+
+step "the release: FMUs with Linux and Windows binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
+scripts/release.sh target/dist
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh

@@ -23,6 +23,7 @@
 //! - Only portable libraries are packed: [`elf`] reads what a library needs and the
 //!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.
 
+pub mod binary;
 pub mod elf;
 pub mod page;
 pub mod picture;
@@ -30,6 +31,7 @@ pub mod plot;
 pub mod sources;
 pub mod ssv;
 
+use binary::Platform;
 use fmi_export::Model;
 use fmi_export::instance::Standard;
 use fmi_export::table::{Causality, Initial, Type, Value, Variability, Variable, codes};
@@ -686,23 +688,14 @@ pub fn cli<M: Model>(model_dir: &str) {
             write_file(&dir.join("documentation/index.html"), docs.html.as_bytes())?;
             write_file(&dir.join("model.png"), &docs.icon)
         }),
-        [flag, library, out] if flag == "--any-glibc" => pack::<M>(
-            standard,
-            Path::new(library),
-            Path::new(out),
-            model_dir,
-            true,
-        ),
-        [library, out] => pack::<M>(
-            standard,
-            Path::new(library),
-            Path::new(out),
-            model_dir,
-            false,
-        ),
+        [.., library, out] if !library.starts_with("--") => {
+            let flags = &args[..args.len() - 2];
+            pack_command::<M>(standard, flags, library, out, model_dir)
+        }
         _ => Err(
-            "usage: [--fmi3] [--any-glibc] <library.so> <out.fmu> | [--fmi3] --xml <out.xml> | \
-                  --ssv <name> <out.ssv> | --check <file.fmu> | --docs <dir>"
+            "usage: [--fmi3] [--any-glibc] [--binary <platform>=<library>]... <library.so> \
+                  <out.fmu> | [--fmi3] --xml <out.xml> | --ssv <name> <out.ssv> | \
+                  --check <file.fmu> | --docs <dir>"
                 .into(),
         ),
     };
@@ -710,6 +703,40 @@ pub fn cli<M: Model>(model_dir: &str) {
         eprintln!("{e}");
         std::process::exit(1);
     }
+}
+
+/// `[--any-glibc] [--binary <platform>=<library>]... <library.so> <out.fmu>`.
+fn pack_command<M: Model>(
+    standard: Standard,
+    flags: &[String],
+    library: &str,
+    out: &str,
+    model_dir: &Path,
+) -> Result<(), String> {
+    let mut any_glibc = false;
+    let mut others: Vec<(Platform, &Path)> = Vec::new();
+    let mut flags = flags.iter();
+    while let Some(flag) = flags.next() {
+        match flag.as_str() {
+            "--any-glibc" => any_glibc = true,
+            "--binary" => {
+                let spec = flags.next().ok_or("--binary needs <platform>=<library>")?;
+                let (platform, path) = spec
+                    .split_once('=')
+                    .ok_or_else(|| format!("--binary {spec}: expected <platform>=<library>"))?;
+                others.push((Platform::named(platform)?, Path::new(path)));
+            }
+            other => return Err(format!("unknown option {other}")),
+        }
+    }
+    pack::<M>(
+        standard,
+        Path::new(library),
+        &others,
+        Path::new(out),
+        model_dir,
+        any_glibc,
+    )
 }
 
 /// Writes `bytes` to `out`, making its directory.
@@ -764,24 +791,34 @@ pub fn pack_ssp(out: &Path, files: &[&Path]) -> Result<(), String> {
     write_file(out, &zip_bytes(&entries)?)
 }
 
-/// Packs `library` (the built shared library of `M`, whose crate is at `model_dir`)
-/// into the `.fmu` at `out` ([`fmu_bytes`]).
+/// Packs `library` (the built shared library of `M` for this machine, x86-64 Linux,
+/// whose crate is at `model_dir`) and the libraries `others` built for other platforms
+/// into the `.fmu` at `out` ([`fmu_bytes_for`]).
 pub fn pack<M: Model>(
     standard: Standard,
     library: &Path,
+    others: &[(Platform, &Path)],
     out: &Path,
     model_dir: &Path,
     any_glibc: bool,
 ) -> Result<(), String> {
-    let so =
-        std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    let bytes = fmu_bytes_for::<M>(standard, &so, model_dir, any_glibc)
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    let mut binaries = vec![(Platform::LinuxX64, read(library)?)];
+    for (platform, path) in others {
+        if binaries.iter().any(|(p, _)| p == platform) {
+            return Err(format!("two binaries for {platform:?}"));
+        }
+        binaries.push((*platform, read(path)?));
+    }
+    let binaries: Vec<(Platform, &[u8])> =
+        binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    let bytes = fmu_bytes_for::<M>(standard, &binaries, model_dir, any_glibc)
         .map_err(|e| format!("{}: {e}", library.display()))?;
     write_file(out, &bytes)
 }
 
-/// The `.fmu` of model `M` (crate at `model_dir`) around the library `so`, after
-/// checking that the library needs nothing beyond the C runtime and, unless
+/// The `.fmu` of model `M` (crate at `model_dir`) around the x86-64 Linux library `so`,
+/// after checking that the library needs nothing beyond the C runtime and, unless
 /// `any_glibc`, no glibc newer than [`elf::GLIBC_FLOOR`]; with the digest of the sources
 /// it was built from ([`sources::ENTRY`]). Entries are stored in a fixed order with the
 /// zip epoch (1980-01-01) as timestamp, so the same library gives the same bytes.
@@ -790,36 +827,53 @@ pub fn fmu_bytes<M: Model>(
     model_dir: &Path,
     any_glibc: bool,
 ) -> Result<Vec<u8>, String> {
-    fmu_bytes_for::<M>(Standard::Fmi2, so, model_dir, any_glibc)
+    fmu_bytes_for::<M>(
+        Standard::Fmi2,
+        &[(Platform::LinuxX64, so)],
+        model_dir,
+        any_glibc,
+    )
 }
 
-/// [`fmu_bytes`] for `standard`: the same library (it exports both standards' functions)
-/// under the standard's platform directory (`linux64`, `x86_64-linux`), with its XML.
+/// [`fmu_bytes`] for `standard` with a binary per platform, each checked by
+/// [`binary::check`] and stored under the standard's platform folder (`linux64`,
+/// `x86_64-linux`, `win64`, …; one library exports both standards' functions), in the
+/// order of [`binary::PLATFORMS`], with the standard's XML.
 pub fn fmu_bytes_for<M: Model>(
     standard: Standard,
-    so: &[u8],
+    binaries: &[(Platform, &[u8])],
     model_dir: &Path,
     any_glibc: bool,
 ) -> Result<Vec<u8>, String> {
-    elf::needs(so).and_then(|needs| needs.check(any_glibc))?;
+    for (platform, bytes) in binaries {
+        binary::check(*platform, bytes, any_glibc)?;
+    }
     let xml = render_for::<M>(standard)?;
     let docs = page::documentation::<M>(model_dir)?;
     let license = page::license_text();
     let built_from = sources::digest(model_dir)?;
     let id = M::INFO.model_identifier;
-    let platform = match standard {
-        Standard::Fmi2 => "linux64",
-        Standard::Fmi3 => "x86_64-linux",
-    };
-    let binary = format!("binaries/{platform}/{id}.so");
-    let entries: [(&str, &[u8]); 6] = [
+    let mut binaries = binaries.to_vec();
+    binaries.sort_by_key(|(platform, _)| *platform);
+    let names: Vec<String> = binaries
+        .iter()
+        .map(|(p, _)| format!("binaries/{}/{id}{}", p.folder(standard), p.suffix()))
+        .collect();
+    let mut entries: Vec<(&str, &[u8])> = vec![
         ("modelDescription.xml", xml.as_bytes()),
         ("model.png", &docs.icon),
-        (&binary, so),
+    ];
+    entries.extend(
+        names
+            .iter()
+            .map(String::as_str)
+            .zip(binaries.iter().map(|(_, b)| *b)),
+    );
+    entries.extend([
         ("documentation/index.html", docs.html.as_bytes()),
         ("documentation/licenses/license.txt", license.as_bytes()),
         (sources::ENTRY, built_from.as_bytes()),
-    ];
+    ]);
     zip_bytes(&entries)
 }
 

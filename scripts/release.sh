@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# A release in dist/ (or DIR): both FMUs in both standards, each carrying this machine's
+# x86-64 Linux library (glibc 2.17, scripts/package.sh) and the Windows x64 DLL
+# (scripts/build-windows.sh), every binary checked by the packer (model_description::
+# binary: format and architecture of its folder, exactly the standards' exported
+# functions, system libraries only); the closed loop crane.ssp around them; an SBOM per
+# FMU library (CycloneDX JSON, by cargo-cyclonedx, pinned, installed into target/tools);
+# and SHA256SUMS over everything. aarch64 Linux and macOS are not built yet
+# (docs/portability.md, "Platforms").
+# Usage: scripts/release.sh [DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+dist=${1:-dist}
+scripts/package.sh
+scripts/build-windows.sh
+win=target/cross/x86_64-pc-windows-gnu/ship
+linux=target/x86_64-unknown-linux-gnu/ship
+rm -rf "$dist"
+mkdir -p "$dist/fmi3" "$dist/sbom"
+for id in fmu_plant fmu_controller; do
+  crate=${id//_/-}
+  for standard in fmi2 fmi3; do
+    flag=() dir=$dist
+    [ "$standard" = fmi3 ] && flag=(--fmi3) dir=$dist/fmi3
+    cargo run --quiet --release -p "$crate" --features pack --bin "pack_${id#fmu_}" -- \
+      "${flag[@]}" --binary "x86_64-windows=$win/$id.dll" "$linux/lib$id.so" "$dir/$id.fmu"
+    echo "packed $dir/$id.fmu (x86_64-linux, x86_64-windows)"
+  done
+done
+cargo run --quiet --release -p model-description --bin pack_ssp -- "$dist/crane.ssp" \
+  modelDescription/SystemStructure.ssd modelDescription/Deployable.ssd \
+  "$dist/fmu_plant.fmu" "$dist/fmu_controller.fmu" \
+  modelDescription/deployable.ssv modelDescription/rig.ssv
+echo "packed $dist/crane.ssp"
+
+# What is linked into each library: the FMU crate's normal dependencies (the same on
+# every target: none is target-specific), as CycloneDX.
+cdx=target/tools/bin/cargo-cyclonedx
+if [ ! -x "$cdx" ]; then
+  echo "installing cargo-cyclonedx 0.5.10 into target/tools" >&2
+  cargo install --quiet --locked --version 0.5.10 --root target/tools cargo-cyclonedx
+fi
+for crate in fmu-plant fmu-controller; do
+  # It writes one file per workspace member; the crate's own is its library's.
+  "$cdx" cyclonedx --quiet --manifest-path "$crate/Cargo.toml" --format json \
+    --override-filename "$crate.cdx"
+  mv "$crate/$crate.cdx.json" "$dist/sbom/"
+  find . -name "$crate.cdx.json" -not -path "./target/*" -not -path "./$dist/*" -delete
+done
+(cd "$dist" && find . -type f ! -name SHA256SUMS | sort | sed 's#^\./##' | xargs sha256sum > SHA256SUMS)
+echo "wrote $dist/SHA256SUMS:"
+cat "$dist/SHA256SUMS"

@@ -1,0 +1,76 @@
+"""The release (scripts/release.sh target/dist, run by scripts/test.sh before pytest):
+every FMU carries the Linux and the Windows binary in its standard's folders and passes
+fmpy's validation, SHA256SUMS covers every file and matches, an SBOM per library names
+what is linked into it, and the packer refuses a binary for the wrong platform by name
+and reason."""
+
+import hashlib
+import json
+import subprocess
+import zipfile
+
+import pytest
+from fmpy import supported_platforms
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT
+
+DIST = ROOT / "target" / "dist"
+FMUS = ["fmu_plant.fmu", "fmu_controller.fmu", "fmi3/fmu_plant.fmu", "fmi3/fmu_controller.fmu"]
+
+
+@pytest.fixture(scope="module")
+def dist():
+    if not (DIST / "SHA256SUMS").exists():
+        pytest.fail(f"{DIST} is missing: run scripts/release.sh target/dist")
+    return DIST
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_each_fmu_carries_linux_and_windows_and_validates(dist, name):
+    path = dist / name
+    assert validate_fmu(str(path)) == []
+    assert sorted(supported_platforms(str(path))) == ["linux64", "win64"]
+    identifier = path.stem
+    folders = (("x86_64-linux", "x86_64-windows") if name.startswith("fmi3/")
+               else ("linux64", "win64"))
+    with zipfile.ZipFile(path) as z:
+        binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
+    assert binaries == [f"binaries/{folders[0]}/{identifier}.so",
+                        f"binaries/{folders[1]}/{identifier}.dll"]
+
+
+def test_the_checksums_cover_every_file_and_match(dist):
+    listed = {}
+    for line in (dist / "SHA256SUMS").read_text().splitlines():
+        digest, name = line.split("  ", 1)
+        listed[name] = digest
+    files = {p.relative_to(dist).as_posix() for p in dist.rglob("*")
+             if p.is_file() and p.name != "SHA256SUMS"}
+    assert set(listed) == files
+    assert {"crane.ssp", *FMUS, "sbom/fmu-plant.cdx.json", "sbom/fmu-controller.cdx.json"} <= files
+    for name, digest in listed.items():
+        assert hashlib.sha256((dist / name).read_bytes()).hexdigest() == digest, name
+
+
+@pytest.mark.parametrize("crate", ["fmu-plant", "fmu-controller"])
+def test_each_library_has_an_sbom_of_what_is_linked_into_it(dist, crate):
+    bom = json.loads((dist / "sbom" / f"{crate}.cdx.json").read_text())
+    assert bom["bomFormat"] == "CycloneDX"
+    assert bom["metadata"]["component"]["name"] == crate
+    names = {c["name"] for c in bom["components"]}
+    assert {"crane", "fmi-export", "libm", "nalgebra"} <= names
+    # The packing feature's tools are not linked into the library.
+    assert not names & {"model-description", "quick-xml", "zip"}
+
+
+def test_the_packer_refuses_a_binary_for_another_platform(tmp_path):
+    so = ROOT / "target/x86_64-unknown-linux-gnu/ship/libfmu_plant.so"
+    run = subprocess.run(
+        ["cargo", "run", "--quiet", "--release", "-p", "fmu-plant", "--features", "pack",
+         "--bin", "pack_plant", "--", "--binary", f"x86_64-windows={so}", str(so),
+         str(tmp_path / "wrong.fmu")],
+        cwd=ROOT, capture_output=True, text=True)
+    assert run.returncode == 1
+    assert "WindowsX64" in run.stderr and "Elf" in run.stderr and "Pe" in run.stderr, run.stderr
+    assert not (tmp_path / "wrong.fmu").exists()
