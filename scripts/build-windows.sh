@@ -31,6 +31,6 @@ echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), $(x86_64-w64-mi
 
 RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=target/cross \
   CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
-  RUSTFLAGS="--remap-path-prefix=$PWD=/crane-fmu --remap-path-prefix=$HOME=/home" \
+  RUSTFLAGS="--remap-path-prefix=$PWD=/crane-fmu --remap-path-prefix=${CARGO_HOME:-$HOME/.cargo}=/cargo" \
   cargo build --quiet -Zbuild-std=std,panic_unwind --target x86_64-pc-windows-gnu \
   --profile ship -p fmu-plant -p fmu-controller -p fmu-panic

@@ -984,6 +984,30 @@ mod tests {
         );
     }
 
+    /// FMI 3.0.2 §2.4.7, causality `independent`: "The independent variable must be
+    /// defined as a floating point type … The actual value may be inquired with
+    /// `fmi3Get{VariableType}`." FMI 2.0 declares no such variable, so its value
+    /// reference is unknown there, as it is for any other type in FMI 3.0.
+    #[test]
+    fn time_is_a_float64_of_fmi3_alone() {
+        let time = crate::TIME_VALUE_REFERENCE;
+        let mut fmi3 = Instance::<TestModel>::new(Standard::Fmi3, Interface::CoSimulation);
+        fmi3.sim.time = 0.25;
+        assert_eq!(fmi3.get(time, Value::Real(0.0)), Ok(Value::Real(0.25)));
+        assert!(fmi3.get(time, Value::Integer(0)).is_err());
+        assert!(fmi3.get(time, Value::Boolean(false)).is_err());
+        assert!(fmi3.get(time + 1, Value::Real(0.0)).is_err());
+        let mut fmi2 = Instance::<TestModel>::new(Standard::Fmi2, Interface::CoSimulation);
+        fmi2.sim.time = 0.25;
+        let refused = fmi2.get(time, Value::Real(0.0)).unwrap_err();
+        assert!(
+            refused.contains("unknown value reference 65535"),
+            "{refused}"
+        );
+        // A variable of the table is read as before, in both standards.
+        assert!(fmi3.get(vr("u"), Value::Real(0.0)).is_ok());
+    }
+
     fn stepping(stop: Option<f64>) -> Instance<TestModel> {
         let mut i = Instance::<TestModel>::new(Standard::Fmi2, Interface::CoSimulation);
         i.setup_experiment(0.0, stop).unwrap();

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The packages do not depend on where the checkout is: clones HEAD into a second path
+# (target/reproducible/checkout, its own target directory, the same venv), packs there
+# with scripts/package.sh, and compares every .fmu and the .ssp with this checkout's
+# target/fmu, byte for byte. The build remaps the checkout's and the registry's paths
+# (--remap-path-prefix, in scripts/package.sh). Needs scripts/package.sh run here first.
+# Usage: scripts/check-reproducible.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+other=target/reproducible/checkout
+rm -rf "$other"
+mkdir -p target/reproducible
+git clone --quiet --no-local . "$other"
+git -C "$other" checkout --quiet --detach "$(git rev-parse HEAD)"
+if ! git diff --quiet HEAD; then
+  echo "check-reproducible: uncommitted changes here are not in the clone; commit first" >&2
+  exit 1
+fi
+# The same pinned venv (scripts/python-env.sh checks its requirements' digest).
+ln -s "$PWD/.venv" "$other/.venv"
+(cd "$other" && scripts/package.sh >/dev/null)
+failed=0
+for f in fmu_plant.fmu fmu_controller.fmu fmi3/fmu_plant.fmu fmi3/fmu_controller.fmu crane.ssp; do
+  if cmp -s "target/fmu/$f" "$other/target/fmu/$f"; then
+    echo "ok   $f: the same $(stat -c %s "target/fmu/$f") bytes from $PWD and from $other"
+  else
+    echo "FAIL $f differs between $PWD and $other: $(cmp "target/fmu/$f" "$other/target/fmu/$f" | head -1)"
+    failed=$((failed + 1))
+  fi
+done
+echo "reproducible packages: $((5 - failed)) passed, $failed failed"
+[ "$failed" -eq 0 ]
