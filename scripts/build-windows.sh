@@ -6,8 +6,7 @@
 # it with cargo's -Zbuild-std (RUSTC_BOOTSTRAP=1, as Rust's own build does); the target's
 # std crates come from the crate registry. Installs what is missing (Debian: rustc-web,
 # rust-web-src, gcc-mingw-w64-x86-64, and with --wine wine64); a tool that cannot be had
-# stops the script with its name. Paths are remapped (--remap-path-prefix), so the DLLs do
-# not depend on the checkout's location.
+# stops the script with its name.
 # Usage: scripts/build-windows.sh [--wine]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +30,5 @@ echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), $(x86_64-w64-mi
 
 RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=target/cross \
   CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
-  RUSTFLAGS="--remap-path-prefix=$PWD=/crane-fmu --remap-path-prefix=${CARGO_HOME:-$HOME/.cargo}=/cargo" \
   cargo build --quiet -Zbuild-std=std,panic_unwind --target x86_64-pc-windows-gnu \
   --profile ship -p fmu-plant -p fmu-controller -p fmu-panic

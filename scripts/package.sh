@@ -28,11 +28,6 @@ packages=(-p fmu-plant -p fmu-controller -p fmu-panic)
 case "$flavour" in
   portable)
     PY=$(scripts/python-env.sh main)
-    # The checkout's and the registry's paths reach the library (panic locations,
-    # .gcc_except_table offsets): remapped, so any checkout packs the same bytes
-    # (scripts/check-reproducible.sh). Host-side build scripts are not affected.
-    CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUSTFLAGS="--remap-path-prefix=$PWD=/crane-fmu \
---remap-path-prefix=${CARGO_HOME:-$HOME/.cargo}=/cargo" \
     PATH="$(dirname "$PY"):$PATH" cargo zigbuild --profile ship \
       --target x86_64-unknown-linux-gnu.2.17 "${packages[@]}"
     built=target/x86_64-unknown-linux-gnu/ship fmu=target/fmu test=target/fmu-test floor=()

@@ -336,6 +336,38 @@ mod tests {
         assert!((r.v - tr.smooth(on).v - 3.5 * (0.1 - 0.5 / 2.0)).abs() < 1e-15);
     }
 
+    /// The module's definition of "over", written out here: past the midpoint,
+    /// `a = 2 k_a t / k_v − ϵ > b = 2 P_d k_a / k_v²`, and the smooth speed at most 1 % of
+    /// `k_v`. The wash-out starts at the first sample where both hold, on trajectories
+    /// whose rest comes at different times after their midpoints.
+    #[test]
+    fn the_wash_out_starts_at_the_first_rest_past_the_midpoint() {
+        for (p_d, k_v, epsilon) in [
+            (3.0, 1.2, 4.0),
+            (6.0, 1.2, 4.0),
+            (3.0, 0.5, 4.0),
+            (2.0, 2.0, 8.0),
+        ] {
+            let p = TrajectoryParams {
+                p_d,
+                k_v,
+                epsilon,
+                theta_washout: 2.0,
+                ..TrajectoryParams::PAPER
+            };
+            let tr = Trajectory::new(p).unwrap();
+            let k_a = p.k_a;
+            let times = (0..40_000).map(|k| k as f64 * 1e-3);
+            let expected = times.clone().find(|&t| {
+                2.0 * k_a * t / k_v - epsilon > 2.0 * p_d * k_a / (k_v * k_v)
+                    && tr.smooth(t).v.abs() <= 0.01 * k_v
+            });
+            let first = times.clone().find(|&t| tr.washout_at(t) > 0.0);
+            assert!(expected.is_some(), "{p:?}");
+            assert_eq!(first, expected, "{p:?}");
+        }
+    }
+
     #[test]
     fn bad_parameters_are_refused_by_name() {
         let bad = |p: TrajectoryParams| match Trajectory::new(p) {
