@@ -21,8 +21,8 @@ commit=${1:-c9a3e05}
 rounds=${2:-9}
 root=target/bench-builds
 ids=(fmu_plant fmu_controller)
-mkdir -p "$root" target/c-host
-cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
+mkdir -p "$root"
+tests/c-host/build.sh
 
 # assemble DIR LIBDIR XMLDIR: DIR/<id>/{modelDescription.xml,binaries/linux64/<id>.so}
 assemble() {

@@ -38,8 +38,7 @@ for id in fmu_plant fmu_controller fmu_panic; do
   cp "$built/$id.dll" "$out/win/$id/binaries/win64/"
 done
 
-mkdir -p target/c-host
-cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
+tests/c-host/build.sh
 x86_64-w64-mingw32-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -static \
   -o "$out/host.exe" tests/c-host/host.c
 x86_64-w64-mingw32-gcc -O2 -shared -o "$out/bcryptprimitives.dll" \

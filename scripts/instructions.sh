@@ -17,6 +17,5 @@ if ! command -v valgrind >/dev/null 2>&1 || [ ! -e /usr/include/valgrind/callgri
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
 fi
-mkdir -p target/c-host
-cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
+tests/c-host/build.sh
 exec python3 tests/python/instructions.py "$@"

@@ -275,27 +275,6 @@ impl PlantConfig {
     }
 }
 
-/// `(ẋ, v̇, θ̇, ω̇)` of (1), (2) in state `s` with `force` and the external disturbances,
-/// the reciprocals `1/L`, `1/(m L)` given.
-#[inline(always)]
-fn derivative(
-    p: &CraneParams,
-    reciprocals: (f64, f64),
-    disturbance: DisturbanceModel,
-    s: &State,
-    force: f64,
-    (d1_ext, d2_ext): (f64, f64),
-) -> State {
-    let (d1, d2) = disturbance.evaluate(p, s);
-    let (x_dd, theta_dd) = p.accelerations_with(reciprocals, s, force, d1 + d1_ext, d2 + d2_ext);
-    State {
-        x: s.v,
-        v: x_dd,
-        theta: s.omega,
-        omega: theta_dd,
-    }
-}
-
 /// The right-hand side of (1), (2) over one step, with what does not depend on the
 /// state formed once: the reciprocals `1/L`, `1/(m L)` and the external disturbances
 /// held over the step. (Formed in every stage, as the optimiser left them once the step
@@ -313,15 +292,16 @@ impl Rhs {
     /// `(ẋ, v̇, θ̇, ω̇)` in state `s` with the force `force`.
     #[inline(always)]
     fn derivative(&self, s: &State, force: f64) -> State {
-        let external = (self.d1_ext, self.d2_ext);
-        derivative(
-            &self.params,
-            self.reciprocals,
-            self.disturbance,
-            s,
-            force,
-            external,
-        )
+        let p = &self.params;
+        let (d1, d2) = self.disturbance.evaluate(p, s);
+        let (d1, d2) = (d1 + self.d1_ext, d2 + self.d2_ext);
+        let (x_dd, theta_dd) = p.accelerations_with(self.reciprocals, s, force, d1, d2);
+        State {
+            x: s.v,
+            v: x_dd,
+            theta: s.omega,
+            omega: theta_dd,
+        }
     }
 
     /// `n` RK4 sub-steps of length `dt` from `s` with `force` held (no drive): the
