@@ -88,7 +88,8 @@ impl CraneParams {
     /// `(ẍ, θ̈)` from equations (1)–(2) solved for the accelerations.
     #[inline]
     pub fn accelerations(&self, s: &State, force: f64, d1: f64, d2: f64) -> (f64, f64) {
-        self.accelerations_with(self.reciprocals(), s, force, d1, d2)
+        let trig = libm::sincos(s.theta);
+        self.accelerations_with(self.reciprocals(), trig, s, force, d1, d2)
     }
 
     /// `(1/L, 1/(m L))`: they do not depend on the state, so a step forms them once.
@@ -98,11 +99,13 @@ impl CraneParams {
         (1.0 / l, 1.0 / (m * l))
     }
 
-    /// [`CraneParams::accelerations`] with the [`CraneParams::reciprocals`] given.
+    /// [`CraneParams::accelerations`] with the [`CraneParams::reciprocals`] and
+    /// `(sin θ, cos θ)` given.
     #[inline(always)]
     fn accelerations_with(
         &self,
         (inv_l, inv_ml): (f64, f64),
+        (sin, cos): (f64, f64),
         s: &State,
         force: f64,
         d1: f64,
@@ -114,9 +117,6 @@ impl CraneParams {
             cable_length: l,
             gravity: g,
         } = *self;
-        // One call for both (pure Rust): `f64::sin_cos` calls the C library's `sin` and
-        // `cos` one after the other, a third of the plant step's instructions.
-        let (sin, cos) = libm::sincos(s.theta);
         let x_dd = (force + d1 + m * sin * (l * s.omega * s.omega + g * cos) - cos * d2 * inv_l)
             / (big_m + m * sin * sin);
         let theta_dd = (d2 * inv_ml - cos * x_dd - g * sin) * inv_l;
@@ -182,11 +182,16 @@ impl DisturbanceModel {
     /// `(d1 [N], d2 [N·m])` acting in state `s`.
     #[inline]
     pub fn evaluate(self, p: &CraneParams, s: &State) -> (f64, f64) {
+        self.evaluate_with(p, s, libm::cos(s.theta))
+    }
+
+    /// [`DisturbanceModel::evaluate`] with `cos θ` given.
+    #[inline(always)]
+    fn evaluate_with(self, p: &CraneParams, s: &State, cos: f64) -> (f64, f64) {
         match self {
             DisturbanceModel::None => (0.0, 0.0),
             DisturbanceModel::Paper => {
                 let l = p.cable_length;
-                let cos = libm::cos(s.theta);
                 let d1 = -(5.5 * s.v
                     + 5.0 * libm::tanh(50.0 * s.v)
                     + 2.0 * s.v * s.v.abs()
@@ -293,9 +298,13 @@ impl Rhs {
     #[inline(always)]
     fn derivative(&self, s: &State, force: f64) -> State {
         let p = &self.params;
-        let (d1, d2) = self.disturbance.evaluate(p, s);
+        // One call for both (pure Rust; the cosine has the bits of `libm::cos`, which
+        // the disturbance used alone): `f64::sin_cos` calls the C library's `sin` and
+        // `cos` one after the other, a third of the plant step's instructions.
+        let trig = libm::sincos(s.theta);
+        let (d1, d2) = self.disturbance.evaluate_with(p, s, trig.1);
         let (d1, d2) = (d1 + self.d1_ext, d2 + self.d2_ext);
-        let (x_dd, theta_dd) = p.accelerations_with(self.reciprocals, s, force, d1, d2);
+        let (x_dd, theta_dd) = p.accelerations_with(self.reciprocals, trig, s, force, d1, d2);
         State {
             x: s.v,
             v: x_dd,
@@ -562,6 +571,98 @@ impl Persist for Plant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn accelerations_are_equations_1_2_and_what_the_integrator_uses() {
+        let p = CraneParams::NOMINAL;
+        // Hanging at rest: ẍ = (F + d1 − d2/L)/M, θ̈ = (d2/(mL) − ẍ)/L.
+        let rest = State::default();
+        let (x_dd, theta_dd) = p.accelerations(&rest, 20.0, 2.0, 0.5);
+        let want = (22.0 - 0.5 / p.cable_length) / p.cart_mass;
+        assert!((x_dd - want).abs() < 1e-12, "{x_dd}");
+        let want = (0.5 / (p.payload_mass * p.cable_length) - want) / p.cable_length;
+        assert!((theta_dd - want).abs() < 1e-12, "{theta_dd}");
+        // The right-hand side RK4 integrates gives the same bits.
+        let config = PlantConfig::default();
+        for s in [
+            State {
+                x: 0.3,
+                v: -0.4,
+                theta: 0.2,
+                omega: 0.7,
+            },
+            State {
+                x: 0.0,
+                v: 1.1,
+                theta: -2.5,
+                omega: -3.0,
+            },
+        ] {
+            let (x_dd, theta_dd) = p.accelerations(&s, 15.0, -1.0, 0.25);
+            let d = config.derivative(&s, 15.0, -1.0, 0.25);
+            assert_eq!(
+                (x_dd.to_bits(), theta_dd.to_bits()),
+                (d.v.to_bits(), d.omega.to_bits())
+            );
+        }
+    }
+
+    #[test]
+    fn the_disturbance_is_section_6_4s_friction_and_drag() {
+        let p = CraneParams::NOMINAL;
+        let l = p.cable_length;
+        for s in [
+            State {
+                x: 0.0,
+                v: 0.3,
+                theta: 0.1,
+                omega: -0.4,
+            },
+            State {
+                x: 1.0,
+                v: -0.02,
+                theta: -0.6,
+                omega: 1.5,
+            },
+        ] {
+            let (d1, d2) = DisturbanceModel::Paper.evaluate(&p, &s);
+            let c = libm::cos(s.theta);
+            let want1 = -(5.5 * s.v
+                + 5.0 * libm::tanh(50.0 * s.v)
+                + 2.0 * s.v * s.v.abs()
+                + 0.5 * l * s.omega * c);
+            let want2 = -0.5 * l * (s.v * c + l * s.omega);
+            assert!(
+                (d1 - want1).abs() < 1e-12 && (d2 - want2).abs() < 1e-12,
+                "{d1} {d2}"
+            );
+            assert_eq!(DisturbanceModel::None.evaluate(&p, &s), (0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn the_cosine_of_sincos_has_the_bits_of_cos() {
+        // The right-hand side shares one `sincos` between the accelerations and the
+        // disturbance, which used `cos` alone: the same bits keep every result.
+        let mut theta = -1e4_f64;
+        while theta < 1e4 {
+            assert_eq!(
+                libm::sincos(theta).1.to_bits(),
+                libm::cos(theta).to_bits(),
+                "{theta}"
+            );
+            theta += 0.0137;
+        }
+        for theta in [
+            0.0, -0.0, 1e-300, 1e-9, 0.785, 0.786, 2.356, 3.93, 5.5, 1e17,
+        ] {
+            assert_eq!(
+                libm::sincos(theta).1.to_bits(),
+                libm::cos(theta).to_bits(),
+                "{theta}"
+            );
+        }
+    }
 
     fn free_plant(theta0: f64, h_max: f64) -> Plant {
         Plant::new(PlantConfig {

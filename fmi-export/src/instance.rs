@@ -226,9 +226,10 @@ pub struct Instance<M> {
     pub standard: Standard,
     /// Its interface type.
     pub interface: Interface,
-    /// `rows[vr]`: the table row of value reference `vr` (`NO_ROW` if none), so that
-    /// every get and set finds its variable in one step.
-    rows: Box<[u16]>,
+    /// `rows[kind][vr]`: the table row of value reference `vr` if its variable has the
+    /// type of `kind` (`NO_ROW` if none; [`kind`]), so that every get and set finds its
+    /// variable, and knows its type, in one step.
+    rows: [Box<[u16]>; 3],
 }
 
 const NO_ROW: u16 = u16::MAX;
@@ -245,9 +246,10 @@ impl<M: Model> Instance<M> {
             .map(|v| v.vr as usize + 1)
             .max()
             .unwrap_or(0);
-        let mut rows = vec![NO_ROW; len].into_boxed_slice();
+        let mut rows: [Box<[u16]>; 3] =
+            std::array::from_fn(|_| vec![NO_ROW; len].into_boxed_slice());
         for (row, v) in variables.iter().enumerate() {
-            rows[v.vr as usize] = row as u16;
+            rows[type_kind(&v.ty)][v.vr as usize] = row as u16;
         }
         Self {
             sim: Self::start(),
@@ -461,10 +463,9 @@ impl<M: Model> Instance<M> {
     /// [`Instance::variable`], `None` for no such variable.
     #[inline]
     fn lookup(&self, vr: u32, kind: Value) -> Option<&'static Variable<M>> {
-        self.rows
+        self.rows[kind_of(kind)]
             .get(vr as usize)
             .and_then(|&row| M::variables().get(usize::from(row)))
-            .filter(|v| same_type(v, kind))
     }
 
     /// `…Get*` of one value of the kind of `kind` (FMI 3.0: also the independent
@@ -502,9 +503,10 @@ impl<M: Model> Instance<M> {
             && matches!(kind, Value::Real(_))
     }
 
-    /// Whether `value` may be written to `vr` now: the standard's per-variable rules
-    /// for the current state, then the range check.
-    fn check_set(&self, vr: u32, value: Value) -> Result<(), String> {
+    /// The variable `value` may be written to at `vr` now: the standard's per-variable
+    /// rules for the current state, then the range check.
+    #[inline]
+    fn check_set(&self, vr: u32, value: Value) -> Result<&'static Variable<M>, String> {
         let v = self.variable(vr, value)?;
         let non_constant = v.variability != Variability::Constant;
         let allowed = v.set.is_some()
@@ -531,7 +533,7 @@ impl<M: Model> Instance<M> {
         if !allowed {
             return Err(self.not_settable(v));
         }
-        v.check(value)
+        v.check(value).map(|()| v)
     }
 
     #[cold]
@@ -549,7 +551,8 @@ impl<M: Model> Instance<M> {
             self.check_set(vr, value(i))?;
         }
         for (i, &vr) in vrs.iter().enumerate() {
-            if let Some(set) = self.variable(vr, value(i))?.set {
+            // Checked above: the variable is there, of this type, and has a setter.
+            if let Some(set) = self.lookup(vr, value(i)).and_then(|v| v.set) {
                 set(&mut self.sim.model, value(i));
             }
         }
@@ -599,17 +602,25 @@ fn unknown(vr: u32) -> String {
     format!("unknown value reference {vr} for this type")
 }
 
-fn same_type<M>(v: &Variable<M>, kind: Value) -> bool {
+/// The row table a variable of type `ty` is in: one per kind of value the calls carry
+/// (a choice is an integer).
+fn type_kind(ty: &crate::table::Type) -> usize {
     use crate::table::Type;
-    matches!(
-        (v.ty, kind),
-        (Type::Real { .. }, Value::Real(_))
-            | (
-                Type::Choice { .. } | Type::Integer { .. },
-                Value::Integer(_)
-            )
-            | (Type::Boolean, Value::Boolean(_))
-    )
+    match ty {
+        Type::Real { .. } => 0,
+        Type::Choice { .. } | Type::Integer { .. } => 1,
+        Type::Boolean => 2,
+    }
+}
+
+/// The row table a call carrying `value` looks in ([`type_kind`]).
+#[inline]
+fn kind_of(value: Value) -> usize {
+    match value {
+        Value::Real(_) => 0,
+        Value::Integer(_) => 1,
+        Value::Boolean(_) => 2,
+    }
 }
 
 #[cfg(test)]

@@ -177,7 +177,7 @@ impl<M> Variable<M> {
     /// the variable, the value and the allowed range.
     #[inline]
     pub fn check(&self, value: Value) -> Result<(), String> {
-        let ok = match (self.ty, value) {
+        let ok = match (&self.ty, value) {
             // An input is only sampled in doStep, which refuses a non-finite one.
             (Type::Real { min, max, .. }, Value::Real(v)) => {
                 (v.is_finite() && min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m))
@@ -186,7 +186,7 @@ impl<M> Variable<M> {
             (Type::Choice { items, .. }, Value::Integer(v)) => {
                 (1..=items.len() as i32).contains(&v)
             }
-            (Type::Integer { min, max }, Value::Integer(v)) => (min..=max).contains(&v),
+            (&Type::Integer { min, max }, Value::Integer(v)) => (min..=max).contains(&v),
             (Type::Boolean, Value::Boolean(_)) => true,
             _ => false,
         };
