@@ -1,31 +1,35 @@
 #!/usr/bin/env bash
-# A release in dist/ (or DIR): both FMUs in both standards, each carrying this machine's
-# x86-64 Linux library (glibc 2.17, scripts/package.sh) and the Windows x64 DLL
-# (scripts/build-windows.sh), every binary checked by the packer (model_description::
-# binary: format and architecture of its folder, exactly the standards' exported
-# functions, system libraries only); the closed loop crane.ssp around them; an SBOM per
-# FMU library (CycloneDX JSON, by cargo-cyclonedx, pinned, installed into target/tools);
-# and SHA256SUMS over everything. aarch64 Linux and macOS are not built yet
-# (docs/portability.md, "Platforms").
+# A release in dist/ (or DIR): both FMUs in both standards, each carrying five binaries —
+# this machine's x86-64 Linux library (glibc 2.17, scripts/package.sh) and those of
+# scripts/build-cross.sh: Windows x64, aarch64 Linux (glibc 2.17), macOS x86-64 and
+# arm64 — every binary checked by the packer (model_description::binary: format and
+# architecture of its folder, exactly the standards' exported functions, system
+# libraries only); the closed loop crane.ssp around them; an SBOM per FMU library
+# (CycloneDX JSON, by cargo-cyclonedx, pinned, installed into target/tools); and
+# SHA256SUMS over everything.
 # Usage: scripts/release.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 dist=${1:-dist}
+others=(x86_64-windows aarch64-linux x86_64-darwin aarch64-darwin)
 scripts/package.sh
-scripts/build-windows.sh
-win=target/cross/x86_64-pc-windows-gnu/ship
+scripts/build-cross.sh "${others[@]}"
 linux=target/x86_64-unknown-linux-gnu/ship
 rm -rf "$dist"
 mkdir -p "$dist/fmi3" "$dist/sbom"
 for id in fmu_plant fmu_controller; do
   crate=${id//_/-}
+  binaries=()
+  for platform in "${others[@]}"; do
+    binaries+=(--binary "$platform=$(scripts/build-cross.sh --path "$platform" "$id")")
+  done
   for standard in fmi2 fmi3; do
     flag=() dir=$dist
     [ "$standard" = fmi3 ] && flag=(--fmi3) dir=$dist/fmi3
     cargo run --quiet --release -p "$crate" --features pack --bin "pack_${id#fmu_}" -- \
-      "${flag[@]}" --binary "x86_64-windows=$win/$id.dll" "$linux/lib$id.so" "$dir/$id.fmu"
-    echo "packed $dir/$id.fmu (x86_64-linux, x86_64-windows)"
+      "${flag[@]}" "${binaries[@]}" "$linux/lib$id.so" "$dir/$id.fmu"
+    echo "packed $dir/$id.fmu (x86_64-linux ${others[*]})"
   done
 done
 cargo run --quiet --release -p model-description --bin pack_ssp -- "$dist/crane.ssp" \

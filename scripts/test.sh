@@ -6,9 +6,10 @@
 # including the black-box tests that load the .fmu files through the fmi importer:
 # conformance suite, fuzzer, panic safety, concurrency, the glibc floor), the benchmarks
 # built and each criterion benchmark run once, the instruction budgets of the FMUs' hot
-# calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and run under
-# wine against this machine's (scripts/check-windows.sh), the release with both platforms
-# (scripts/release.sh target/dist, checked by tests/python/test_release.py), valgrind
+# calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and aarch64
+# Linux and run under wine and qemu-aarch64 against this machine's
+# (scripts/check-platforms.sh), the release with five platforms (scripts/release.sh
+# target/dist, checked by tests/python/test_release.py), valgrind
 # memcheck over both FMUs
 # (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
 # the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
@@ -82,10 +83,10 @@ cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead 
 step "instruction budgets of the hot calls (callgrind; more than 3 % over a budget fails)"
 scripts/instructions.sh | tee -a "$log"
 
-step "Windows x64: the FMUs built for it and run under wine against this machine's (scripts/check-windows.sh)"
-scripts/check-windows.sh | tee -a "$log"
+step "Windows x64 and aarch64 Linux: the FMUs built for them and run under wine and qemu against this machine's (scripts/check-platforms.sh)"
+scripts/check-platforms.sh | tee -a "$log"
 
-step "the release: FMUs with Linux and Windows binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
+step "the release: FMUs with five platforms' binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
 scripts/release.sh target/dist
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
@@ -94,8 +95,8 @@ scripts/valgrind.sh
 step "the FMUs in a Debian 11 userland (glibc 2.31, fmpy 0.3.21) against this machine"
 scripts/check-old-glibc.sh
 
-step "the FMI cross-check tree, validated"
-scripts/cross-check.sh
+step "the FMI cross-check tree of the release's FMUs, validated"
+scripts/cross-check.sh target/dist
 
 step "mutation testing is set up (scripts/mutants.sh --list; the full run is its own script)"
 scripts/mutants.sh --list

@@ -203,13 +203,33 @@ pub fn check(platform: Platform, data: &[u8], any_glibc: bool) -> Result<(), Str
                 .into_iter()
                 .filter(|l| l != "/usr/lib/libSystem.B.dylib")
                 .collect::<Vec<_>>();
-            if foreign.is_empty() {
-                Ok(())
-            } else {
-                refuse(format!("links {foreign:?}, not libSystem alone"))
+            if !foreign.is_empty() {
+                return refuse(format!("links {foreign:?}, not libSystem alone"));
             }
+            // Apple silicon loads no unsigned code: an arm64 library needs at least the
+            // ad-hoc signature the linker writes.
+            if platform == Platform::DarwinArm64 && !has_code_signature(data)? {
+                return refuse("has no code signature (LC_CODE_SIGNATURE)".into());
+            }
+            Ok(())
         }
     }
+}
+
+/// Whether the 64-bit Mach-O `data` carries an `LC_CODE_SIGNATURE` load command.
+fn has_code_signature(data: &[u8]) -> Result<bool, String> {
+    use object::macho::MachHeader64;
+    use object::read::macho::MachHeader;
+    let bad = |e: object::Error| format!("unreadable Mach-O load commands: {e}");
+    let header = MachHeader64::<object::Endianness>::parse(data, 0).map_err(bad)?;
+    let endian = header.endian().map_err(bad)?;
+    let mut commands = header.load_commands(endian, data, 0).map_err(bad)?;
+    while let Some(command) = commands.next().map_err(bad)? {
+        if command.cmd() == object::macho::LC_CODE_SIGNATURE {
+            return Ok(true);
+        }
+    }
+    Ok(false)
 }
 
 /// The libraries whose symbols `file` imports, each once, in order.
@@ -261,6 +281,41 @@ mod tests {
         assert!(Platform::named("win32").unwrap_err().contains("win32"));
         let folders: BTreeSet<&str> = PLATFORMS.iter().map(|p| p.folder(Standard::Fmi3)).collect();
         assert_eq!(folders.len(), 5);
+    }
+
+    /// A 64-bit little-endian arm64 Mach-O header with the load commands `commands`
+    /// (each `(cmd, body)`), nothing else.
+    fn macho(commands: &[(u32, &[u8])]) -> Vec<u8> {
+        let sizes: u32 = commands.iter().map(|(_, b)| 8 + b.len() as u32).sum();
+        let mut out = Vec::new();
+        for word in [
+            0xfeed_facf_u32,
+            0x0100_000c,
+            0,
+            6,
+            commands.len() as u32,
+            sizes,
+            0,
+            0,
+        ] {
+            out.extend(word.to_le_bytes());
+        }
+        for (cmd, body) in commands {
+            out.extend(cmd.to_le_bytes());
+            out.extend((8 + body.len() as u32).to_le_bytes());
+            out.extend(*body);
+        }
+        out
+    }
+
+    #[test]
+    fn an_arm64_mac_library_is_signed_or_refused() {
+        assert_eq!(has_code_signature(&macho(&[])), Ok(false));
+        let uuid = (object::macho::LC_UUID.0, &[7u8; 16][..]);
+        assert_eq!(has_code_signature(&macho(&[uuid])), Ok(false));
+        let signature = (object::macho::LC_CODE_SIGNATURE.0, &[0u8; 8][..]);
+        assert_eq!(has_code_signature(&macho(&[uuid, signature])), Ok(true));
+        assert!(has_code_signature(b"not a Mach-O file").is_err());
     }
 
     #[test]

@@ -808,7 +808,11 @@ pub fn pack<M: Model>(
         if binaries.iter().any(|(p, _)| p == platform) {
             return Err(format!("two binaries for {platform:?}"));
         }
-        binaries.push((*platform, read(path)?));
+        let bytes = read(path)?;
+        // Refused by its own path (fmu_bytes_for checks every binary again).
+        binary::check(*platform, &bytes, any_glibc)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        binaries.push((*platform, bytes));
     }
     let binaries: Vec<(Platform, &[u8])> =
         binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();

@@ -34,7 +34,13 @@ static void *library_symbol(void *h, const char *name) {
 static const char *library_error(void) { return "LoadLibraryA failed"; }
 #else
 #include <dlfcn.h>
+#if defined(__aarch64__)
+/* Built by zig cc for aarch64-linux-gnu (run under qemu-aarch64): FMI 2.0.5 §2.3 takes
+ * FMI 3.0's platform tuple for platforms other than 32/64-bit x86. */
+#define PLATFORM "aarch64-linux"
+#else
 #define PLATFORM "linux64"
+#endif
 #define SUFFIX ".so"
 /* RTLD_LOCAL: builds of the same FMU export the same names and must not meet. */
 static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }

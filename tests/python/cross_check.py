@@ -2,7 +2,8 @@
 FMI cross-check rules for both FMUs, runs each FMU alone in three importers, and
 validates everything with fmpy's own cross-check validator.
 
-- fmus/2.0/cs/linux64/crane-fmu/<version>/<model>/: the FMU, <model>_ref.csv (the
+- fmus/2.0/cs/<platform>/crane-fmu/<version>/<model>/, for each platform of the rules
+  (linux64, win64, darwin64) whose binary the FMU carries: the FMU, <model>_ref.csv (the
   reference, every 10 ms), <model>_in.csv (every 1 ms: the plant driven by the closed
   loop's force, the controller by the closed loop's plant outputs), <model>_ref.opt and
   ReadMe.txt. The closed loop is the Rust runner's Gauss–Seidel run with both FMUs at
@@ -13,7 +14,10 @@ validates everything with fmpy's own cross-check validator.
   (simulate_fmu), rust-fmi (the fmi crate, through target/release/run-fmu) and libcosim
   (libcosimpy, inputs set by an override manipulator before each step).
 
-Usage: python tests/python/cross_check.py <tree> <path of the run-fmu binary>
+The results are this machine's: linux64.
+
+Usage: python tests/python/cross_check.py <tree> <path of the run-fmu binary> [<FMU dir>]
+  (the FMU dir defaults to target/fmu; scripts/test.sh gives the release's, target/dist)
 """
 
 import importlib.metadata
@@ -79,28 +83,40 @@ def check_start_values():
         assert starts == {k: float(v) for k, v in wanted.items()}, (model, starts, wanted)
 
 
-def write_fmus(tree, version):
+# The platform folders of the cross-check rules (fmpy.cross_check.validate_vendor_repo).
+RULES_PLATFORMS = ["linux64", "win64", "darwin64"]
+
+
+def write_fmus(tree, version, fmus):
+    """The exported FMUs' folders, each platform of the rules the FMU carries; the linux64
+    folders (where this machine's results point), by model."""
     t, signals = closed_loop_signals()
     dirs = {}
     for model, (inputs, outputs) in MODELS.items():
-        d = tree / "fmus" / "2.0" / "cs" / "linux64" / TOOL / version / model
-        d.mkdir(parents=True)
-        shutil.copy(FMU_DIR / f"{model}.fmu", d / f"{model}.fmu")
-        in_columns, ref_columns = signals[model]
-        write_csv(d / f"{model}_in.csv", ["time", *inputs], [t, *in_columns], "%.12g")
-        k = slice(None, None, EVERY)
-        write_csv(d / f"{model}_ref.csv", ["time", *outputs], [t[k], *(c[k] for c in ref_columns)], "%.12g")
-        (d / f"{model}_ref.opt").write_text(
-            f"StartTime,{START}\nStopTime,{STOP}\nStepSize,{STEP}\nRelTol,1e-06\n"
-        )
-        (d / "ReadMe.txt").write_text(README[model].format(version=version, stop=STOP))
-        dirs[model] = d
+        fmu = fmus / f"{model}.fmu"
+        platforms = [p for p in RULES_PLATFORMS if p in fmpy.supported_platforms(str(fmu))]
+        assert "linux64" in platforms, f"{fmu} has no linux64 binary"
+        for platform in platforms:
+            d = tree / "fmus" / "2.0" / "cs" / platform / TOOL / version / model
+            d.mkdir(parents=True)
+            shutil.copy(fmu, d / f"{model}.fmu")
+            in_columns, ref_columns = signals[model]
+            write_csv(d / f"{model}_in.csv", ["time", *inputs], [t, *in_columns], "%.12g")
+            k = slice(None, None, EVERY)
+            write_csv(d / f"{model}_ref.csv", ["time", *outputs],
+                      [t[k], *(c[k] for c in ref_columns)], "%.12g")
+            (d / f"{model}_ref.opt").write_text(
+                f"StartTime,{START}\nStopTime,{STOP}\nStepSize,{STEP}\nRelTol,1e-06\n"
+            )
+            (d / "ReadMe.txt").write_text(
+                README[model].format(version=version, stop=STOP, platforms=", ".join(platforms)))
+        dirs[model] = tree / "fmus" / "2.0" / "cs" / "linux64" / TOOL / version / model
     return dirs
 
 
 README = {
     "fmu_plant": textwrap.dedent("""\
-        crane-fmu {version}: fmu_plant.fmu, FMI 2.0 Co-Simulation, linux64 (glibc >= 2.17)
+        crane-fmu {version}: fmu_plant.fmu, FMI 2.0 Co-Simulation, {platforms}
 
         The exact nonlinear overhead crane (cart + payload) of Lin & Wu 2026, integrated
         by the FMU itself (RK4, 10 sub-steps per 1 ms step), at its start values: M = 24 kg,
@@ -115,7 +131,7 @@ README = {
         Run: 0 to {stop} s, communication step 1 ms (fmu_plant_ref.opt).
         """),
     "fmu_controller": textwrap.dedent("""\
-        crane-fmu {version}: fmu_controller.fmu, FMI 2.0 Co-Simulation, linux64 (glibc >= 2.17)
+        crane-fmu {version}: fmu_controller.fmu, FMI 2.0 Co-Simulation, {platforms}
 
         The TDE sliding-mode anti-sway controller of Lin & Wu 2026 at its start values
         (law = 1, the paper's printed epsilon = 0.1). A sampled controller: each step reads
@@ -179,11 +195,11 @@ def sample(t, columns, times):
     return [c[idx] for c in columns]
 
 
-def main(tree, run_fmu):
+def main(tree, run_fmu, fmus=FMU_DIR):
     check_start_values()
     if tree.exists():
         shutil.rmtree(tree)
-    model_dirs = write_fmus(tree, crate_version())
+    model_dirs = write_fmus(tree, crate_version(), fmus)
     importers = {
         ("fmpy", fmpy.__version__): run_fmpy,
         ("rust-fmi", fmi_crate_version()): None,
@@ -241,6 +257,6 @@ def fmi_crate_version():
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
-    main(Path(sys.argv[1]), Path(sys.argv[2]))
+    main(Path(sys.argv[1]), Path(sys.argv[2]), *map(Path, sys.argv[3:]))

@@ -1,13 +1,15 @@
 """The release (scripts/release.sh target/dist, run by scripts/test.sh before pytest):
-every FMU carries the Linux and the Windows binary in its standard's folders and passes
-fmpy's validation, SHA256SUMS covers every file and matches, an SBOM per library names
+every FMU carries the five platforms' binaries in its standard's folders and passes
+fmpy's validation and fmutool's checks, SHA256SUMS covers every file and matches, an SBOM per library names
 what is linked into it, and the packer refuses a binary for the wrong platform by name
 and reason."""
 
 import hashlib
 import json
 import subprocess
+import sys
 import zipfile
+from pathlib import Path
 
 import pytest
 from fmpy import supported_platforms
@@ -26,18 +28,41 @@ def dist():
     return DIST
 
 
+# (folder, suffix) of each platform's library, in the packer's order.
+PLATFORMS = {
+    "fmi2": [("linux64", ".so"), ("aarch64-linux", ".so"), ("win64", ".dll"),
+             ("darwin64", ".dylib"), ("aarch64-darwin", ".dylib")],
+    "fmi3": [("x86_64-linux", ".so"), ("aarch64-linux", ".so"), ("x86_64-windows", ".dll"),
+             ("x86_64-darwin", ".dylib"), ("aarch64-darwin", ".dylib")],
+}
+
+
 @pytest.mark.parametrize("name", FMUS)
-def test_each_fmu_carries_linux_and_windows_and_validates(dist, name):
+def test_each_fmu_carries_five_platforms_and_validates(dist, name):
     path = dist / name
     assert validate_fmu(str(path)) == []
-    assert sorted(supported_platforms(str(path))) == ["linux64", "win64"]
+    # fmpy 0.3.32 names the platforms it knows (not aarch64 Linux).
+    assert sorted(supported_platforms(str(path))) == ["darwin64", "linux64", "win64"]
     identifier = path.stem
-    folders = (("x86_64-linux", "x86_64-windows") if name.startswith("fmi3/")
-               else ("linux64", "win64"))
+    standard = "fmi3" if name.startswith("fmi3/") else "fmi2"
     with zipfile.ZipFile(path) as z:
         binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
-    assert binaries == [f"binaries/{folders[0]}/{identifier}.so",
-                        f"binaries/{folders[1]}/{identifier}.dll"]
+    assert binaries == sorted(f"binaries/{folder}/{identifier}{suffix}"
+                              for folder, suffix in PLATFORMS[standard])
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmutool_finds_no_error_in_the_five_platform_fmus(dist, name):
+    standard = "3" if name.startswith("fmi3/") else "2"
+    fmutool = Path(sys.executable).parent / "fmutool"
+    run = subprocess.run([str(fmutool), "-input", str(dist / name), "-check"],
+                         capture_output=True, text=True)
+    out = run.stdout + run.stderr
+    assert run.returncode == 0, out
+    assert f"This FMU seems to be compliant with FMI-{standard}.0." in out, out
+    assert f"No semantic error against the FMI-{standard} standard." in out, out
+    flagged = [line for line in out.splitlines() if line.startswith(("ERROR", "WARNING"))]
+    assert flagged == [], flagged
 
 
 def test_the_checksums_cover_every_file_and_match(dist):
