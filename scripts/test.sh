@@ -19,12 +19,13 @@
 # machine lacks: the rustfmt/clippy components, libclang-dev (bindgen, for the fmi
 # crate), valgrind, debootstrap, libxml2-utils (xmllint, the schema tests), chromium (and nodejs/npm if absent; check-docs.sh) and a
 # venv with the pinned requirements.
-# Ends with one line: "tests: N passed, M failed".
+# Every step's header shows the seconds since the start. Ends with one line:
+# "tests: N passed, M failed".
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf "\n==> [%d s] %s\n" "$SECONDS" "$*"; }
 
 step "toolchain and system packages"
 if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
@@ -104,6 +105,7 @@ scripts/mutants.sh --list
 step "pytest"
 "$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"
 
+step "done"
 # `set -o pipefail` has already stopped the script if a suite failed.
 awk '/^test result:/ { p += $4; f += $6 }
      /^[0-9]+ passed/ { p += $1 }
