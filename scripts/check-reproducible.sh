@@ -2,9 +2,8 @@
 # The packages do not depend on where the checkout is: clones HEAD into a second path
 # (target/reproducible/checkout, its own target directory, the same venv), packs there
 # with scripts/package.sh, and compares every .fmu and the .ssp with this checkout's
-# target/fmu, byte for byte. Not in scripts/test.sh yet: it fails today, on 4 bytes of one
-# entry of each library's .gcc_except_table (the code is the same but for addresses;
-# docs/portability.md, "Reproducible from any path"). Needs scripts/package.sh run here first.
+# target/fmu, byte for byte (docs/portability.md, "Reproducible from any path"). In
+# scripts/test.sh. Needs scripts/package.sh run here first.
 # Usage: scripts/check-reproducible.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

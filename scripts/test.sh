@@ -9,7 +9,8 @@
 # calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and aarch64
 # Linux and run under wine and qemu-aarch64 against this machine's
 # (scripts/check-platforms.sh), the release with five platforms (scripts/release.sh
-# target/dist, checked by tests/python/test_release.py), valgrind
+# target/dist, checked by tests/python/test_release.py), the packages packed from a
+# second checkout path byte for byte (scripts/check-reproducible.sh), valgrind
 # memcheck over both FMUs
 # (scripts/valgrind.sh), the FMUs in a Debian 11 userland (scripts/check-old-glibc.sh),
 # the FMI cross-check tree (scripts/cross-check.sh), the mutation-testing setup
@@ -89,6 +90,9 @@ scripts/check-platforms.sh | tee -a "$log"
 
 step "the release: FMUs with five platforms' binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
 scripts/release.sh target/dist
+
+step "the packages do not depend on the checkout's path (scripts/check-reproducible.sh)"
+scripts/check-reproducible.sh
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
 scripts/valgrind.sh

@@ -13,7 +13,6 @@ use crate::plant::{CraneParams, State};
 use crate::runner::Coupling;
 use crate::trajectory::{Trajectory, TrajectoryParams};
 use std::fmt::Write;
-use std::path::PathBuf;
 
 /// Gap rule of the issue: 10 % of the paper's value (t_s, E_ss; M_p with a floor of
 /// 0.1 percentage points, since 10 % of 0 is 0), 0.3° for angles (`metric`: `"t_s"`,
@@ -825,16 +824,15 @@ pub fn report() -> String {
     out
 }
 
-/// Where the report is committed: `docs/reproduction.md`.
-pub fn committed_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/reproduction.md")
-}
-
 #[cfg(test)]
 mod tests {
     #[test]
     fn committed_reproduction_is_current() {
-        let committed = std::fs::read_to_string(super::committed_path()).unwrap();
+        let committed = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../docs/reproduction.md"
+        ))
+        .unwrap();
         assert!(
             committed == super::report(),
             "docs/reproduction.md is stale: run `cargo run --release -p crane --bin reproduce`"

@@ -4,7 +4,15 @@
 //! `cargo run --release -p crane --bin reproduce` prints the report and writes it to
 //! `docs/reproduction.md`; `-- --check` only compares it with the committed file.
 
-use crane::reproduction::{committed_path, report};
+use std::path::PathBuf;
+
+use crane::reproduction::report;
+
+/// Where the report is committed: `docs/reproduction.md` (the path is the front end's
+/// to know, not the library's).
+fn committed_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/reproduction.md")
+}
 
 fn main() {
     let text = report();
