@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Builds the two FMU libraries and the test-only panic FMU for the platforms besides this
 # machine's x86-64 Linux (docs/portability.md, "Platforms"), into
-# target/cross/<Rust target>/ship/ (`scripts/build-cross.sh --path PLATFORM ID` prints a
-# library's path):
+# $CROSS_TARGET_DIR/<Rust target>/ship/ (`scripts/build-cross.sh --path PLATFORM ID`
+# prints a library's path). CROSS_TARGET_DIR is ~/.cache/crane-fmu/cross unless set: one
+# per machine, shared by every checkout, so that each target's std (which rustup would
+# have downloaded prebuilt) and the registry's crates are built once per machine, like
+# the toolchain; the workspace's own crates are rebuilt for every checkout (cargo's
+# fingerprints), and their bytes do not depend on the checkout (check-reproducible.sh).
 #
 #   x86_64-windows  x86_64-pc-windows-gnu, linked by MinGW-w64's gcc: <id>.dll
 #   aarch64-linux   aarch64-unknown-linux-gnu, linked by cargo-zigbuild against glibc
@@ -30,6 +34,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PLATFORMS=(x86_64-windows aarch64-linux x86_64-darwin aarch64-darwin)
+CROSS=${CROSS_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/cross}
 
 rust_target() {
   case "$1" in
@@ -43,7 +48,7 @@ rust_target() {
 
 library_path() {
   local dir
-  dir=target/cross/$(rust_target "$1")/ship
+  dir=$CROSS/$(rust_target "$1")/ship
   case "$1" in
     x86_64-windows) echo "$dir/$2.dll" ;;
     aarch64-linux) echo "$dir/lib$2.so" ;;
@@ -81,10 +86,15 @@ fi
 echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web)" >&2
 
 packages=(-p fmu-plant -p fmu-controller -p fmu-panic)
-export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=target/cross
+mkdir -p "$CROSS"
+export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$CROSS
+# The workspace's crates always from this checkout: cargo's freshness check compares
+# mtimes, and another checkout's newer build would otherwise pass for this one's.
+workspace=(-p crane -p fmi-export -p fmu-plant -p fmu-controller -p fmu-panic)
 for platform in "${wanted[@]}"; do
   target=$(rust_target "$platform")
   start=$SECONDS
+  cargo clean --quiet --target "$target" --profile ship "${workspace[@]}"
   case "$platform" in
     x86_64-windows)
       command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 ||
@@ -105,7 +115,7 @@ for platform in "${wanted[@]}"; do
       command -v ld64.lld-14 >/dev/null 2>&1 || { echo "build-cross: ld64.lld-14 is missing" >&2; exit 1; }
       PY=$(scripts/python-env.sh main)
       zig_darwin=$("$PY" -c 'import ziglang, pathlib; print(pathlib.Path(ziglang.__file__).parent / "lib/libc/darwin")')
-      libs=$PWD/target/cross/darwin-libs
+      libs=$CROSS/darwin-libs
       mkdir -p "$libs"
       for l in System m c pthread dl iconv resolv; do ln -sf "$zig_darwin/libSystem.tbd" "$libs/lib$l.tbd"; done
       printf '#!/bin/sh\nexec ld64.lld-14 -L %s "$@"\n' "$libs" > "$libs/ld64"

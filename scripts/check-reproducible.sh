@@ -19,7 +19,18 @@ if ! git diff --quiet HEAD; then
 fi
 # The same pinned venv (scripts/python-env.sh checks its requirements' digest).
 ln -s "$PWD/.venv" "$other/.venv"
-(cd "$other" && scripts/package.sh >/dev/null)
+# Its own target directory, one per machine outside both checkouts, so that the
+# registry's crates are built once (the workspace's are rebuilt from this path).
+# The workspace's crates cleaned first: built from this path, never taken from another
+# checkout's build that cargo's mtime check would let pass.
+export CARGO_TARGET_DIR=${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/reproducible-target
+(cd "$other" &&
+  cargo clean --quiet --target x86_64-unknown-linux-gnu --profile ship -p crane -p fmi-export \
+    -p fmu-plant -p fmu-controller -p fmu-panic &&
+  cargo clean --quiet --release -p model-description -p fmu-plant -p fmu-controller -p fmu-panic -p crane \
+    -p fmi-export &&
+  scripts/package.sh >/dev/null)
+unset CARGO_TARGET_DIR
 failed=0
 for f in fmu_plant.fmu fmu_controller.fmu fmi3/fmu_plant.fmu fmi3/fmu_controller.fmu crane.ssp; do
   if cmp -s "target/fmu/$f" "$other/target/fmu/$f"; then

@@ -30,11 +30,11 @@ case "$flavour" in
     PY=$(scripts/python-env.sh main)
     PATH="$(dirname "$PY"):$PATH" cargo zigbuild --profile ship \
       --target x86_64-unknown-linux-gnu.2.17 "${packages[@]}"
-    built=target/x86_64-unknown-linux-gnu/ship fmu=target/fmu test=target/fmu-test floor=()
+    built=${CARGO_TARGET_DIR:-target}/x86_64-unknown-linux-gnu/ship fmu=target/fmu test=target/fmu-test floor=()
     ;;
   --native)
     cargo build --profile ship "${packages[@]}"
-    built=target/ship fmu=target/fmu-native test=target/fmu-native floor=(--any-glibc)
+    built=${CARGO_TARGET_DIR:-target}/ship fmu=target/fmu-native test=target/fmu-native floor=(--any-glibc)
     ;;
   *) echo "usage: scripts/package.sh [--native]" >&2; exit 2 ;;
 esac

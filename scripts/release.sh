@@ -5,7 +5,8 @@
 # arm64 — every binary checked by the packer (model_description::binary: format and
 # architecture of its folder, exactly the standards' exported functions, system
 # libraries only); the closed loop crane.ssp around them; an SBOM per FMU library
-# (CycloneDX JSON, by cargo-cyclonedx, pinned, installed into target/tools); and
+# (CycloneDX JSON, by cargo-cyclonedx, pinned, installed once per machine into
+# ~/.cache/crane-fmu/tools, like the cross toolchain); and
 # SHA256SUMS over everything.
 # Usage: scripts/release.sh [DIR]
 set -euo pipefail
@@ -40,10 +41,11 @@ echo "packed $dist/crane.ssp"
 
 # What is linked into each library: the FMU crate's normal dependencies (the same on
 # every target: none is target-specific), as CycloneDX.
-cdx=target/tools/bin/cargo-cyclonedx
+tools=${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/tools
+cdx=$tools/bin/cargo-cyclonedx
 if [ ! -x "$cdx" ]; then
-  echo "installing cargo-cyclonedx 0.5.10 into target/tools" >&2
-  cargo install --quiet --locked --version 0.5.10 --root target/tools cargo-cyclonedx
+  echo "installing cargo-cyclonedx 0.5.10 into $tools" >&2
+  cargo install --quiet --locked --version 0.5.10 --root "$tools" cargo-cyclonedx
 fi
 for crate in fmu-plant fmu-controller; do
   # It writes one file per workspace member; the crate's own is its library's.
