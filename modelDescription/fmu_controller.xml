@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{e8be1ea6-dd07-77d5-b2ce-4afd9a56139a}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{8487eebd-0299-17e3-ab58-62ccb2431a30}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -54,8 +54,8 @@
     <SimpleType name="Law" description="1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)">
       <Integer min="1" max="3"/>
     </SimpleType>
-    <SimpleType name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay">
-      <Integer min="1" max="2"/>
+    <SimpleType name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)">
+      <Integer min="1" max="3"/>
     </SimpleType>
     <SimpleType name="WuReading" description="1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec">
       <Integer min="1" max="3"/>
@@ -107,8 +107,8 @@
     <ScalarVariable name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>
     </ScalarVariable>
-    <ScalarVariable name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay" causality="parameter" variability="fixed" initial="exact">
-      <Integer declaredType="ForceSource" min="1" max="2" start="1"/>
+    <ScalarVariable name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="ForceSource" min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="wu_k_d" valueReference="11" description="Wu et al.: k_d" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="1000000.0" start="3.2"/>

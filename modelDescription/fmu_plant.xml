@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{9e578c17-dbc6-1463-0945-0618ff0c3fd0}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{0f887648-7f70-d6c1-fa7c-069f41bd7d7e}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
@@ -154,6 +154,27 @@
     <ScalarVariable name="der(omega)" valueReference="43" description="Model Exchange: time derivative of omega, the swing&apos;s angular acceleration" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s2" displayUnit="deg/s2" derivative="17"/>
     </ScalarVariable>
+    <ScalarVariable name="dead_time" valueReference="50" description="Dead time of the drive: F reaches it that much later, 0 N before (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_resolution" valueReference="51" description="Tachometer resolution of v_meas (0: exact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_noise" valueReference="52" description="Standard deviation of the Gaussian noise on v_meas" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_resolution" valueReference="53" description="Gyro resolution of omega_meas (0: exact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_noise" valueReference="54" description="Standard deviation of the Gaussian noise on omega_meas" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -166,6 +187,8 @@
       <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </Outputs>
     <Derivatives>
       <Unknown index="31"/>
@@ -187,6 +210,8 @@
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

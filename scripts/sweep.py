@@ -334,6 +334,9 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
                   f"({len(todo) / elapsed:.1f} points/s, from submission to the last row)",
                   file=sys.stderr)
     rows = merge(home, pts)
+    if report is False:  # a caller with a report of its own (scripts/tune.py)
+        print(f"wrote {home / 'results.parquet'} ({len(rows)} rows)", file=sys.stderr)
+        return rows
     report = Path(report) if report else home / "report.md"
     sweep_report.write(report, spec, rows)
     print(f"wrote {home / 'results.parquet'} ({len(rows)} rows) and {report}", file=sys.stderr)

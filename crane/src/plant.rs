@@ -32,7 +32,7 @@
 
 use crate::error::{Error, finite_input, finite_parameter, positive};
 use crate::persist::{Persist, take};
-use crate::rig::{Drive, DriveParams, SensorParams, Sensors};
+use crate::rig::{DeadTime, Drive, DriveParams, Reading, SensorParams, Sensors};
 
 /// Physical parameters of the crane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -344,6 +344,33 @@ impl Rhs {
         (s, drive, sum / f64::from(n))
     }
 
+    /// As [`Rhs::integrate_through`] with the command arriving through the dead time
+    /// `delay` (the step's command already pushed): each sub-step integrates with the
+    /// mean applied force over the pieces of delayed command it spans.
+    #[inline(never)]
+    fn integrate_delayed(
+        &self,
+        mut s: State,
+        n: u32,
+        dt: f64,
+        mut drive: Drive,
+        delay: &mut DeadTime,
+    ) -> (State, Drive, f64) {
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let (mut impulse, mut mean, mut pieces) = (0.0, 0.0, 0);
+            delay.deliver(dt, |force, length| {
+                mean = drive.advance(force, length);
+                impulse += mean * length;
+                pieces += 1;
+            });
+            let f = if pieces == 1 { mean } else { impulse / dt };
+            s = self.rk4(&s, f, dt);
+            sum += f;
+        }
+        (s, drive, sum / f64::from(n))
+    }
+
     /// One classical RK4 step of length `dt`. Inlined: as a call it costs a quarter
     /// more instructions per sub-step.
     #[inline(always)]
@@ -376,6 +403,10 @@ pub struct PlantOutputs {
     pub x_meas: f64,
     /// The swing angle as the rig's angle sensor reads it, `θ_meas` [rad].
     pub theta_meas: f64,
+    /// The cart velocity as the rig's tachometer reads it, `v_meas` [m/s].
+    pub v_meas: f64,
+    /// The swing rate as the rig's gyro reads it, `omega_meas` [rad/s].
+    pub omega_meas: f64,
 }
 
 /// The crane with its integrator, sensors and drive.
@@ -387,6 +418,8 @@ pub struct Plant {
     rhs: Rhs,
     sensors: Sensors,
     drive: Drive,
+    /// The drive's dead time (`None` when it is 0).
+    delay: Option<DeadTime>,
     outputs: PlantOutputs,
 }
 
@@ -400,6 +433,7 @@ impl Plant {
             rhs: config.rhs(0.0, 0.0),
             sensors: Sensors::new(config.sensors)?,
             drive: Drive::new(config.drive)?,
+            delay: (config.drive.dead_time > 0.0).then(|| DeadTime::new(config.drive.dead_time)),
             outputs: PlantOutputs::default(),
         };
         let measured = plant.measure();
@@ -422,9 +456,19 @@ impl Plant {
     pub fn set_external_disturbance(&mut self, d1_ext: f64, d2_ext: f64) -> Result<(), Error> {
         self.rhs.d1_ext = finite_input("d1_ext", d1_ext)?;
         self.rhs.d2_ext = finite_input("d2_ext", d2_ext)?;
-        let measured = (self.outputs.x_meas, self.outputs.theta_meas);
-        self.outputs = self.outputs_at(self.outputs.f_applied, measured);
+        self.outputs = self.outputs_at(self.outputs.f_applied, self.reading());
         Ok(())
+    }
+
+    /// The sensors' last reading, as the outputs hold it.
+    fn reading(&self) -> Reading {
+        let y = &self.outputs;
+        Reading {
+            x: y.x_meas,
+            theta: y.theta_meas,
+            v: y.v_meas,
+            omega: y.omega_meas,
+        }
     }
 
     /// Number of RK4 sub-steps for a step of length `h`: `ceil(h / h_max)`.
@@ -454,15 +498,11 @@ impl Plant {
         finite_input("F", force)?;
         let n = self.substeps(h)?;
         let dt = h / f64::from(n);
-        let (s, drive, applied) = if self.drive.params().is_ideal() {
-            (
-                self.rhs.integrate(self.state, n, dt, force),
-                self.drive,
-                force,
-            )
+        let (s, applied) = if self.drive.is_ideal() {
+            let rhs = self.rhs;
+            (rhs.integrate(self.state, n, dt, force), force)
         } else {
-            self.rhs
-                .integrate_through(self.state, n, dt, force, self.drive)
+            self.through_drive(force, h, n, dt)?
         };
         if !s.is_finite() {
             return Err(Error::Diverged {
@@ -470,15 +510,48 @@ impl Plant {
             });
         }
         self.state = s;
-        self.drive = drive;
         let measured = self.measure();
         self.outputs = self.outputs_at(applied, measured);
         Ok(())
     }
 
+    /// The sub-steps of [`Plant::step`] through a drive that is not ideal: the end state
+    /// and the mean applied force. The drive (and a dead time's line, which takes the
+    /// command) moves on only if the state comes out finite.
+    #[inline(never)]
+    fn through_drive(
+        &mut self,
+        force: f64,
+        h: f64,
+        n: u32,
+        dt: f64,
+    ) -> Result<(State, f64), Error> {
+        let (s, drive, applied) = match &mut self.delay {
+            None => self
+                .rhs
+                .integrate_through(self.state, n, dt, force, self.drive),
+            Some(delay) => {
+                let mark = delay.mark();
+                delay.push(force, h)?;
+                let end = self
+                    .rhs
+                    .integrate_delayed(self.state, n, dt, self.drive, delay);
+                if !end.0.is_finite() {
+                    delay.reset(mark);
+                }
+                end
+            }
+        };
+        if s.is_finite() {
+            self.drive = drive;
+        }
+        Ok((s, applied))
+    }
+
     /// One reading of the sensors in the current state.
-    fn measure(&mut self) -> (f64, f64) {
-        self.sensors.measure(self.state.x, self.state.theta)
+    fn measure(&mut self) -> Reading {
+        let s = self.state;
+        self.sensors.measure(s.x, s.theta, s.v, s.omega)
     }
 
     /// Puts the plant in state `s` (a Model Exchange importer's integrator owns the
@@ -490,12 +563,17 @@ impl Plant {
             });
         }
         self.state = s;
-        let measured = (s.x, s.theta);
-        self.outputs = self.outputs_at(self.outputs.f_applied, measured);
+        let exact = Reading {
+            x: s.x,
+            theta: s.theta,
+            v: s.v,
+            omega: s.omega,
+        };
+        self.outputs = self.outputs_at(self.outputs.f_applied, exact);
         Ok(())
     }
 
-    fn outputs_at(&self, f_applied: f64, (x_meas, theta_meas): (f64, f64)) -> PlantOutputs {
+    fn outputs_at(&self, f_applied: f64, measured: Reading) -> PlantOutputs {
         let (d1, d2) = self
             .config
             .disturbance
@@ -505,8 +583,10 @@ impl Plant {
             f_applied,
             d1: d1 + self.rhs.d1_ext,
             d2: d2 + self.rhs.d2_ext,
-            x_meas,
-            theta_meas,
+            x_meas: measured.x,
+            theta_meas: measured.theta,
+            v_meas: measured.v,
+            omega_meas: measured.omega,
         }
     }
 }
@@ -525,13 +605,18 @@ impl Persist for Plant {
             y.f_applied,
             y.x_meas,
             y.theta_meas,
+            y.v_meas,
+            y.omega_meas,
         ]);
         self.sensors.save(out);
         self.drive.save(out);
+        if let Some(delay) = &self.delay {
+            delay.save(out);
+        }
     }
 
     fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
-        let values: [f64; 9] = take(words, "plant state")?;
+        let values: [f64; 11] = take(words, "plant state")?;
         let names = [
             "x",
             "v",
@@ -542,6 +627,8 @@ impl Persist for Plant {
             "F_applied",
             "x_meas",
             "theta_meas",
+            "v_meas",
+            "omega_meas",
         ];
         for (name, value) in names.into_iter().zip(values) {
             finite_input(name, value)?;
@@ -549,6 +636,14 @@ impl Persist for Plant {
         let (mut sensors, mut drive) = (self.sensors, self.drive);
         sensors.restore(words)?;
         drive.restore(words)?;
+        let delay = match &self.delay {
+            Some(line) => {
+                let mut line = line.clone();
+                line.restore(words)?;
+                Some(line)
+            }
+            None => None,
+        };
         let [
             x,
             v,
@@ -559,11 +654,19 @@ impl Persist for Plant {
             f_applied,
             x_meas,
             theta_meas,
+            v_meas,
+            omega_meas,
         ] = values;
         self.state = State { x, v, theta, omega };
         (self.rhs.d1_ext, self.rhs.d2_ext) = (d1_ext, d2_ext);
-        (self.sensors, self.drive) = (sensors, drive);
-        self.outputs = self.outputs_at(f_applied, (x_meas, theta_meas));
+        (self.sensors, self.drive, self.delay) = (sensors, drive, delay);
+        let measured = Reading {
+            x: x_meas,
+            theta: theta_meas,
+            v: v_meas,
+            omega: omega_meas,
+        };
+        self.outputs = self.outputs_at(f_applied, measured);
         Ok(())
     }
 }
@@ -984,6 +1087,136 @@ mod tests {
             lag < free && free - lag < 1.01 * tau * ideal.state().v,
             "{lag} {free}"
         );
+    }
+
+    #[test]
+    fn the_dead_time_delays_the_command_exactly_and_its_line_is_state() {
+        use crate::rig::DriveParams;
+        let delayed = |dead_time: f64| {
+            Plant::new(PlantConfig {
+                drive: DriveParams {
+                    dead_time,
+                    ..DriveParams::IDEAL
+                },
+                ..PlantConfig::default()
+            })
+            .unwrap()
+        };
+        let command = |k: usize| 40.0 * libm::sin(k as f64 * 0.05) + 10.0;
+        // Two whole steps: the plant under c_(k−2) (0 N before), to rounding.
+        let (mut plant, mut ideal) = (delayed(2e-3), Plant::new(PlantConfig::default()).unwrap());
+        for k in 0..300 {
+            plant.step(command(k), 1e-3).unwrap();
+            ideal
+                .step(if k >= 2 { command(k - 2) } else { 0.0 }, 1e-3)
+                .unwrap();
+            let (a, b) = (plant.outputs(), ideal.outputs());
+            assert!((a.f_applied - b.f_applied).abs() < 1e-12, "step {k}");
+            assert!((a.state.x - b.state.x).abs() < 1e-12, "step {k}");
+        }
+        // A quarter step: F_applied is a quarter of the last command and three of this.
+        let mut plant = delayed(0.25e-3);
+        for k in 0..50 {
+            plant.step(command(k), 1e-3).unwrap();
+            let last = if k > 0 { command(k - 1) } else { 0.0 };
+            let want = 0.25 * last + 0.75 * command(k);
+            let got = plant.outputs().f_applied;
+            assert!((got - want).abs() < 1e-12, "step {k}: {got} against {want}");
+        }
+        // Saved mid-flight, restored into a fresh plant: the same bits on.
+        let mut words = Vec::new();
+        plant.save(&mut words);
+        let mut back = delayed(0.25e-3);
+        back.restore(&mut words.iter()).unwrap();
+        for k in 50..80 {
+            plant.step(command(k), 1e-3).unwrap();
+            back.step(command(k), 1e-3).unwrap();
+            assert_eq!(plant.outputs(), back.outputs());
+        }
+        // A line that cannot be is refused, and the plant keeps what it had.
+        let before = back.clone();
+        let line = 11 + 4 + 1; // plant words, the two noise states, drive force
+        for (at, bad) in [
+            (line, 4097.0),
+            (line, 1.5),
+            (line + 1, -1.0),
+            (line + 2, f64::NAN),
+        ] {
+            let mut w = words.clone();
+            w[at] = bad;
+            assert!(back.restore(&mut w.iter()).is_err(), "word {at} = {bad}");
+            assert_eq!(back, before);
+        }
+        // More steps in flight than the line holds: refused by name, nothing changed.
+        let mut long = delayed(1.0);
+        for _ in 0..DeadTime::CAPACITY - 1 {
+            long.step(1.0, 1e-4).unwrap();
+        }
+        let before = long.clone();
+        assert!(matches!(
+            long.step(1.0, 1e-4),
+            Err(Error::Parameter { name: "h", .. })
+        ));
+        assert_eq!(long, before);
+        assert!(matches!(
+            Plant::new(PlantConfig {
+                drive: DriveParams {
+                    dead_time: 1.5,
+                    ..DriveParams::IDEAL
+                },
+                ..PlantConfig::default()
+            }),
+            Err(Error::Parameter {
+                name: "dead_time",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn velocity_sensors_read_v_and_omega_and_leave_the_position_noise_as_it_was() {
+        use crate::rig::SensorParams;
+        let positions = SensorParams {
+            x_noise: 2e-4,
+            theta_noise: 1e-3,
+            seed: 9,
+            ..SensorParams::IDEAL
+        };
+        let run = |sensors: SensorParams| {
+            let mut plant = Plant::new(PlantConfig {
+                sensors,
+                ..PlantConfig::default()
+            })
+            .unwrap();
+            (0..100)
+                .map(|k| {
+                    plant.step(30.0 * libm::sin(k as f64 * 0.02), 1e-3).unwrap();
+                    *plant.outputs()
+                })
+                .collect::<Vec<_>>()
+        };
+        let without = run(positions);
+        let with = run(SensorParams {
+            v_resolution: 1e-3,
+            v_noise: 5e-3,
+            omega_noise: 2e-3,
+            ..positions
+        });
+        for (a, b) in without.iter().zip(&with) {
+            // The velocities draw from their own stream: the same position readings.
+            assert_eq!((a.x_meas, a.theta_meas), (b.x_meas, b.theta_meas));
+            assert_eq!((a.v_meas, a.omega_meas), (a.state.v, a.state.omega));
+            assert_eq!(a.state, b.state);
+            assert!((b.v_meas / 1e-3 - libm::round(b.v_meas / 1e-3)).abs() < 1e-6);
+            assert!((b.v_meas - b.state.v).abs() < 5e-3 * 5.0 + 5e-4);
+            assert!((b.omega_meas - b.state.omega).abs() < 2e-3 * 5.0);
+        }
+        let spread = with
+            .iter()
+            .map(|y| (y.omega_meas - y.state.omega).powi(2))
+            .sum::<f64>()
+            / with.len() as f64;
+        assert!((1e-3..4e-3).contains(&spread.sqrt()), "σ {}", spread.sqrt());
     }
 
     #[test]

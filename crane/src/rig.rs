@@ -4,21 +4,26 @@
 //! plant computes exactly what it did without it.
 //!
 //! Sensors, sampled at each communication point `t_k` (one draw per point, however often
-//! a master reads the outputs):
+//! a master reads the outputs): the positions (encoder, inclinometer) and the velocities
+//! (tachometer, gyro),
 //!
 //! ```text
-//! x_meas = q_x(x + σ_x n_x),   θ_meas = q_θ(θ + σ_θ n_θ),   q_r(y) = r · round(y / r)  (r > 0)
+//! y_meas = q_y(y + σ_y n_y)   for y ∈ {x, θ, ẋ, θ̇},   q_r(y) = r · round(y / r)  (r > 0)
 //! ```
 //!
-//! with `n_x, n_θ` independent standard normal numbers from a seeded generator
-//! (SplitMix64, Box–Muller with `libm`), so the same seed gives the same noise on every
-//! host; its state is part of the plant's saved state.
+//! with `n_y` independent standard normal numbers from seeded generators (SplitMix64,
+//! Box–Muller with `libm`), drawn only for a channel whose σ > 0: one generator for the
+//! positions (x, then θ) and one for the velocities (ẋ, then θ̇), started from the seed
+//! and from the seed plus [`Sensors::VELOCITY_STREAM`], so that adding a tachometer
+//! leaves the position noise as it was. The same seed gives the same noise on every
+//! host; the generators' states are part of the plant's saved state.
 //!
 //! Drive, between the commanded force `F` (held over the step) and the force applied to
 //! the cart `F_a`, over each RK4 sub-step `dt`:
 //!
 //! ```text
-//! F_s = clamp(F, ±F_max)                                  (saturation; F_max = 0: none)
+//! F_d(t) = F(t − T_d)                                     (dead time; F = 0 before t = 0)
+//! F_s = clamp(F_d, ±F_max)                                (saturation; F_max = 0: none)
 //! F_a ← F_s + (F_a − F_s) e^(−dt/τ)                       (first-order lag; τ = 0: none)
 //! |ΔF_a| ≤ Ḟ_max dt                                       (rate limit; Ḟ_max = 0: none)
 //! ```
@@ -26,7 +31,9 @@
 //! The sub-step integrates with the mean of `F_a` over it (exact for the lag alone and
 //! for an instant drive; the mean of its two ends, exact for a ramp, when a rate limit
 //! acts); `F_applied` is the mean of those over the step: the force the drive actually
-//! applied.
+//! applied. The dead time is exact: the delayed command is piecewise constant, and a
+//! sub-step that a switch of it crosses advances the drive piece by piece
+//! ([`DeadTime`]; the commands in flight are part of the plant's saved state).
 
 use crate::error::{Error, finite_input, non_negative};
 use crate::persist::{Persist, take};
@@ -98,6 +105,14 @@ pub struct SensorParams {
     pub x_noise: f64,
     /// Standard deviation of the noise on `θ` [rad].
     pub theta_noise: f64,
+    /// Tachometer resolution of `ẋ` [m/s] (0: exact).
+    pub v_resolution: f64,
+    /// Standard deviation of the noise on `ẋ` [m/s].
+    pub v_noise: f64,
+    /// Gyro resolution of `θ̇` [rad/s] (0: exact).
+    pub omega_resolution: f64,
+    /// Standard deviation of the noise on `θ̇` [rad/s].
+    pub omega_noise: f64,
     /// Seed of the noise.
     pub seed: u64,
 }
@@ -109,17 +124,47 @@ impl SensorParams {
         theta_resolution: 0.0,
         x_noise: 0.0,
         theta_noise: 0.0,
+        v_resolution: 0.0,
+        v_noise: 0.0,
+        omega_resolution: 0.0,
+        omega_noise: 0.0,
         seed: 1,
     };
 
     /// Checks every field `≥ 0` and finite.
     pub fn validate(&self) -> Result<(), Error> {
-        non_negative("x_resolution", self.x_resolution)?;
-        non_negative("theta_resolution", self.theta_resolution)?;
-        non_negative("x_noise", self.x_noise)?;
-        non_negative("theta_noise", self.theta_noise)?;
+        for (name, value) in self.channels() {
+            non_negative(name, value)?;
+        }
         Ok(())
     }
+
+    /// Every resolution and noise, under its FMU name.
+    fn channels(&self) -> [(&'static str, f64); 8] {
+        [
+            ("x_resolution", self.x_resolution),
+            ("theta_resolution", self.theta_resolution),
+            ("x_noise", self.x_noise),
+            ("theta_noise", self.theta_noise),
+            ("v_resolution", self.v_resolution),
+            ("v_noise", self.v_noise),
+            ("omega_resolution", self.omega_resolution),
+            ("omega_noise", self.omega_noise),
+        ]
+    }
+}
+
+/// One reading of the sensors: `x_meas, θ_meas, ẋ_meas, θ̇_meas`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reading {
+    /// `x_meas` [m].
+    pub x: f64,
+    /// `θ_meas` [rad].
+    pub theta: f64,
+    /// `v_meas` [m/s].
+    pub v: f64,
+    /// `omega_meas` [rad/s].
+    pub omega: f64,
 }
 
 /// The sensors with their noise generator.
@@ -127,6 +172,7 @@ impl SensorParams {
 pub struct Sensors {
     params: SensorParams,
     noise: Noise,
+    velocity_noise: Noise,
     /// No noise and no quantisation: a reading is the true value (decided once, so
     /// that exact sensors cost nothing per step).
     exact: bool,
@@ -141,57 +187,66 @@ fn quantise(y: f64, resolution: f64) -> f64 {
 }
 
 impl Sensors {
+    /// How far the velocity generator's seed is from the position generator's (an odd
+    /// constant of SplitMix64's kind: the two streams never meet in 2^64 draws).
+    pub const VELOCITY_STREAM: u64 = 0x5851_f42d_4c95_7f2d;
+
     /// Refuses a negative or non-finite resolution or noise.
     pub fn new(params: SensorParams) -> Result<Self, Error> {
         params.validate()?;
-        let exact = [
-            params.x_resolution,
-            params.theta_resolution,
-            params.x_noise,
-            params.theta_noise,
-        ] == [0.0; 4];
+        let exact = params.channels().iter().all(|&(_, value)| value == 0.0);
         Ok(Self {
             params,
             noise: Noise::new(params.seed),
+            velocity_noise: Noise::new(params.seed.wrapping_add(Self::VELOCITY_STREAM)),
             exact,
         })
     }
 
-    /// `(x_meas, θ_meas)` of the true `x`, `θ`: one draw of each noise (none when its
+    /// The reading of the true `x`, `θ`, `ẋ`, `θ̇`: one draw of each noise (none when its
     /// standard deviation is 0).
     #[inline]
-    pub fn measure(&mut self, x: f64, theta: f64) -> (f64, f64) {
+    pub fn measure(&mut self, x: f64, theta: f64, v: f64, omega: f64) -> Reading {
+        let truth = Reading { x, theta, v, omega };
         if self.exact {
-            return (x, theta);
+            return truth;
         }
-        self.measure_rig(x, theta)
+        self.measure_rig(truth)
     }
 
     /// [`Sensors::measure`] of sensors that are not exact.
-    fn measure_rig(&mut self, x: f64, theta: f64) -> (f64, f64) {
+    fn measure_rig(&mut self, y: Reading) -> Reading {
         let p = self.params;
-        let mut noisy = |y: f64, sigma: f64| {
-            if sigma > 0.0 {
-                y + sigma * self.noise.normal()
+        let read = |noise: &mut Noise, y: f64, sigma: f64, resolution: f64| {
+            let noisy = if sigma > 0.0 {
+                y + sigma * noise.normal()
             } else {
                 y
-            }
+            };
+            quantise(noisy, resolution)
         };
-        let (x, theta) = (noisy(x, p.x_noise), noisy(theta, p.theta_noise));
-        (
-            quantise(x, p.x_resolution),
-            quantise(theta, p.theta_resolution),
-        )
+        let (positions, velocities) = (&mut self.noise, &mut self.velocity_noise);
+        Reading {
+            x: read(positions, y.x, p.x_noise, p.x_resolution),
+            theta: read(positions, y.theta, p.theta_noise, p.theta_resolution),
+            v: read(velocities, y.v, p.v_noise, p.v_resolution),
+            omega: read(velocities, y.omega, p.omega_noise, p.omega_resolution),
+        }
     }
 }
 
 impl Persist for Sensors {
     fn save(&self, out: &mut Vec<f64>) {
         self.noise.save(out);
+        self.velocity_noise.save(out);
     }
 
     fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
-        self.noise.restore(words)
+        let (mut noise, mut velocity_noise) = (self.noise, self.velocity_noise);
+        noise.restore(words)?;
+        velocity_noise.restore(words)?;
+        (self.noise, self.velocity_noise) = (noise, velocity_noise);
+        Ok(())
     }
 }
 
@@ -204,6 +259,8 @@ pub struct DriveParams {
     pub force_max: f64,
     /// Rate limit `Ḟ_max` [N/s] (0: none).
     pub rate_max: f64,
+    /// Dead time `T_d` between the command and the drive [s] (0: none).
+    pub dead_time: f64,
 }
 
 impl DriveParams {
@@ -212,13 +269,24 @@ impl DriveParams {
         tau: 0.0,
         force_max: 0.0,
         rate_max: 0.0,
+        dead_time: 0.0,
     };
 
-    /// Checks every field `≥ 0` and finite.
+    /// The longest dead time [s].
+    pub const MAX_DEAD_TIME: f64 = 1.0;
+
+    /// Checks every field `≥ 0` and finite, and `T_d ≤` [`DriveParams::MAX_DEAD_TIME`].
     pub fn validate(&self) -> Result<(), Error> {
         non_negative("tau_drive", self.tau)?;
         non_negative("F_drive_max", self.force_max)?;
         non_negative("dF_drive_max", self.rate_max)?;
+        if non_negative("dead_time", self.dead_time)? > Self::MAX_DEAD_TIME {
+            return Err(Error::Parameter {
+                name: "dead_time",
+                value: self.dead_time,
+                allowed: "in [0, 1] s",
+            });
+        }
         Ok(())
     }
 
@@ -233,6 +301,9 @@ impl DriveParams {
 pub struct Drive {
     params: DriveParams,
     applied: f64,
+    /// The parameters are [`DriveParams::IDEAL`] (decided once: an ideal drive costs
+    /// nothing per step).
+    ideal: bool,
 }
 
 impl Drive {
@@ -242,12 +313,19 @@ impl Drive {
         Ok(Self {
             params,
             applied: 0.0,
+            ideal: params.is_ideal(),
         })
     }
 
     /// The parameters.
     pub fn params(&self) -> &DriveParams {
         &self.params
+    }
+
+    /// Whether the drive does nothing: the applied force is the command.
+    #[inline]
+    pub fn is_ideal(&self) -> bool {
+        self.ideal
     }
 
     /// Advances the drive by `dt` [s] under the command `force` [N]; returns the mean
@@ -257,6 +335,7 @@ impl Drive {
             tau,
             force_max,
             rate_max,
+            ..
         } = self.params;
         let target = if force_max > 0.0 {
             force.clamp(-force_max, force_max)
@@ -278,6 +357,149 @@ impl Drive {
         } else {
             target
         }
+    }
+}
+
+/// The commands in flight through the dead time `T_d`: each held command with how long
+/// it was held, oldest first, the front one partly delivered. It starts holding 0 N for
+/// `T_d` (the crane at rest before `t = 0`); every step appends its command, and the
+/// drive takes from the front what the step's length delivers, so the commands in flight
+/// always span `T_d`. A fixed ring of [`DeadTime::CAPACITY`] commands, allocated once:
+/// a step shorter than `T_d / (CAPACITY − 1)` is refused.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeadTime {
+    /// `(command [N], held for [s])`, a ring from `head`, `len` of them live.
+    ring: Box<[(f64, f64)]>,
+    head: usize,
+    len: usize,
+    /// How much of the front command has been delivered [s].
+    used: f64,
+}
+
+/// Where a [`DeadTime`] stood before a step: restoring it undoes the step.
+#[derive(Clone, Copy, Debug)]
+pub struct DeadTimeMark {
+    head: usize,
+    len: usize,
+    used: f64,
+}
+
+impl DeadTime {
+    /// How many commands can be in flight.
+    pub const CAPACITY: usize = 4096;
+
+    /// The line of a dead time `T_d > 0`, holding 0 N for `T_d`.
+    pub fn new(dead_time: f64) -> Self {
+        let mut ring = vec![(0.0, 0.0); Self::CAPACITY].into_boxed_slice();
+        ring[0] = (0.0, dead_time);
+        Self {
+            ring,
+            head: 0,
+            len: 1,
+            used: 0.0,
+        }
+    }
+
+    /// Appends the command held over the next `h` seconds; refuses (changing nothing)
+    /// when the ring is full.
+    pub fn push(&mut self, force: f64, h: f64) -> Result<(), Error> {
+        if self.len == Self::CAPACITY {
+            return Err(Error::Parameter {
+                name: "h",
+                value: h,
+                allowed: ">= dead_time / 4095 (the dead time holds at most 4096 steps)",
+            });
+        }
+        let back = (self.head + self.len) % Self::CAPACITY;
+        self.ring[back] = (force, h);
+        self.len += 1;
+        Ok(())
+    }
+
+    /// Delivers the next `dt` seconds of delayed command as pieces `(command, length)`,
+    /// in order, to `piece`. The last command pushed covers any rounding left over.
+    #[inline]
+    pub fn deliver(&mut self, dt: f64, mut piece: impl FnMut(f64, f64)) {
+        let mut left = dt;
+        let mut last = self.ring[self.head].0;
+        while left > 0.0 && self.len > 0 {
+            let (force, held) = self.ring[self.head];
+            last = force;
+            let available = held - self.used;
+            if available > left {
+                self.used += left;
+                piece(force, left);
+                return;
+            }
+            if available > 0.0 {
+                piece(force, available);
+            }
+            left -= available.max(0.0);
+            self.head = (self.head + 1) % Self::CAPACITY;
+            self.len -= 1;
+            self.used = 0.0;
+        }
+        if left > 0.0 {
+            piece(last, left);
+        }
+    }
+
+    /// Where the line stands now.
+    pub fn mark(&self) -> DeadTimeMark {
+        DeadTimeMark {
+            head: self.head,
+            len: self.len,
+            used: self.used,
+        }
+    }
+
+    /// Back to `mark`, taken before the pushes and deliveries since (a push writes
+    /// only a free slot, so nothing delivered since has been overwritten).
+    pub fn reset(&mut self, mark: DeadTimeMark) {
+        (self.head, self.len, self.used) = (mark.head, mark.len, mark.used);
+    }
+
+    /// The live commands, oldest first.
+    fn live(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        (0..self.len).map(|i| self.ring[(self.head + i) % Self::CAPACITY])
+    }
+}
+
+impl Persist for DeadTime {
+    /// `len`, `used`, then each live command and how long it is held.
+    fn save(&self, out: &mut Vec<f64>) {
+        out.extend([self.len as f64, self.used]);
+        for (force, held) in self.live() {
+            out.extend([force, held]);
+        }
+    }
+
+    fn restore(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), Error> {
+        let [len, used] = take(words, "dead-time line")?;
+        if !(len.fract() == 0.0 && (0.0..=Self::CAPACITY as f64).contains(&len)) {
+            return Err(Error::Parameter {
+                name: "dead-time line",
+                value: len,
+                allowed: "an integer in [0, 4096]",
+            });
+        }
+        let used = non_negative("dead-time line", used)?;
+        let len = len as usize;
+        let mut ring = vec![(0.0, 0.0); Self::CAPACITY].into_boxed_slice();
+        for slot in ring.iter_mut().take(len) {
+            let [force, held] = take(words, "dead-time line")?;
+            *slot = (
+                finite_input("dead-time command", force)?,
+                non_negative("dead-time line", held)?,
+            );
+        }
+        *self = Self {
+            ring,
+            head: 0,
+            len,
+            used,
+        };
+        Ok(())
     }
 }
 
@@ -322,7 +544,9 @@ mod tests {
             ..SensorParams::IDEAL
         })
         .unwrap();
-        let xs: Vec<f64> = (0..100_000).map(|_| s.measure(1.0, 0.0).0 - 1.0).collect();
+        let xs: Vec<f64> = (0..100_000)
+            .map(|_| s.measure(1.0, 0.0, 0.0, 0.0).x - 1.0)
+            .collect();
         let m = xs.iter().sum::<f64>() / xs.len() as f64;
         let sd = libm::sqrt(xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / xs.len() as f64);
         assert!(
@@ -365,9 +589,9 @@ mod tests {
         let mut sensors = Sensors::new(params).unwrap();
         let mut noise = Noise::new(5);
         for _ in 0..10 {
-            let (x, theta) = sensors.measure(0.25, 0.0);
-            assert_eq!(x, 0.25);
-            assert_eq!(theta, 1e-3 * noise.normal());
+            let r = sensors.measure(0.25, 0.0, 0.5, 0.0);
+            assert_eq!((r.x, r.v, r.omega), (0.25, 0.5, 0.0));
+            assert_eq!(r.theta, 1e-3 * noise.normal());
         }
     }
 
@@ -397,8 +621,13 @@ mod tests {
     fn sensors_quantise_and_ideal_sensors_are_exact() {
         let mut ideal = Sensors::new(SensorParams::IDEAL).unwrap();
         assert_eq!(
-            ideal.measure(0.123_456_789, -0.987),
-            (0.123_456_789, -0.987)
+            ideal.measure(0.123_456_789, -0.987, 0.5, -0.25),
+            Reading {
+                x: 0.123_456_789,
+                theta: -0.987,
+                v: 0.5,
+                omega: -0.25
+            }
         );
         let mut q = Sensors::new(SensorParams {
             x_resolution: 1e-4,
@@ -406,7 +635,8 @@ mod tests {
             ..SensorParams::IDEAL
         })
         .unwrap();
-        let (x, theta) = q.measure(0.123_456_7, 0.3_f64.to_radians() + 1e-5);
+        let Reading { x, theta, .. } =
+            q.measure(0.123_456_7, 0.3_f64.to_radians() + 1e-5, 0.0, 0.0);
         assert!((x - 0.1235).abs() < 1e-15, "{x}");
         assert!((theta - 0.3_f64.to_radians()).abs() < 1e-15, "{theta}");
         for bad in [

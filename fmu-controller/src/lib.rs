@@ -104,6 +104,10 @@ const FORCE_SOURCES: &[(&str, &str)] = &[
         "own_output",
         "The controller's previous output: right only without coupling delay",
     ),
+    (
+        "none",
+        "No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)",
+    ),
 ];
 const WU_READINGS: &[(&str, &str)] = &[
     (
@@ -237,7 +241,11 @@ static VARIABLES: [Variable<ControllerFmu>; 50] = [
         "Force paired with the measured acceleration in the TDE",
         "ForceSource",
         FORCE_SOURCES,
-        [ForceSource::Applied, ForceSource::OwnOutput],
+        [
+            ForceSource::Applied,
+            ForceSource::OwnOutput,
+            ForceSource::None
+        ],
         tde.force_source
     ),
     real_parameter!(11, "wu_k_d", "Wu et al.: k_d", Some("s"), TINY, BIG, wu.k_d),

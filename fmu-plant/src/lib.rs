@@ -9,17 +9,19 @@
 //! and the total disturbances `d1, d2` at the end of the step.
 //!
 //! A rig, off by default ([`crane::rig`]): `x_meas`, `theta_meas` are the position
-//! sensors' readings (resolution, seeded Gaussian noise drawn once per communication
-//! point; the noise generator is part of the FMU state), and a drive (lag `tau_drive`,
-//! saturation `F_drive_max`, rate limit `dF_drive_max`) stands between `F` and the
-//! force applied; `F_applied` is then what the drive applied.
+//! sensors' readings and `v_meas`, `omega_meas` the velocity sensors' (tachometer, gyro;
+//! resolution, seeded Gaussian noise drawn once per communication point; the noise
+//! generator is part of the FMU state), and a drive (dead time `dead_time`, lag
+//! `tau_drive`, saturation `F_drive_max`, rate limit `dF_drive_max`; the commands in
+//! flight are part of the FMU state) stands between `F` and the force applied;
+//! `F_applied` is then what the drive applied.
 //!
 //! Model Exchange: the importer's integrator owns the continuous states
 //! `x, v, theta, omega` (derivatives `der(x)` … `der(omega)`, the right-hand side
 //! [`crane::plant::PlantConfig::derivative`] with `F`, `d1_ext`, `d2_ext` as they are
 //! set); no event indicators. Nothing is held over a step there, so `F_applied = F`
 //! (direct feedthrough), `d1, d2` are the disturbances in the current state, and
-//! `x_meas = x`, `theta_meas = theta`. The rig's sensors and drive are sampled per
+//! every `*_meas` equals its state. The rig's sensors and drive are sampled per
 //! communication step, which Model Exchange has not: a rig parameter other than 0 is
 //! refused at `ExitInitializationMode` under Model Exchange, naming it.
 
@@ -62,6 +64,8 @@ impl PlantFmu {
                     // Read at initialisation; exact under Model Exchange.
                     x_meas: state.x,
                     theta_meas: state.theta,
+                    v_meas: state.v,
+                    omega_meas: state.omega,
                 }
             }
         }
@@ -103,7 +107,7 @@ const DISTURBANCES: &[(&str, &str)] = &[
     ("paper", "Friction and drag of the paper's section 6.4"),
 ];
 
-static VARIABLES: [Variable<PlantFmu>; 34] = [
+static VARIABLES: [Variable<PlantFmu>; 41] = [
     real_parameter!(
         0,
         "M",
@@ -378,6 +382,65 @@ static VARIABLES: [Variable<PlantFmu>; 34] = [
         Some("rad/s2"),
         |m: &PlantFmu| m.derivative().omega
     ),
+    real_parameter!(
+        50,
+        "dead_time",
+        "Dead time of the drive: F reaches it that much later, 0 N before (0: none)",
+        Some("s"),
+        Some(0.0),
+        Some(crane::rig::DriveParams::MAX_DEAD_TIME),
+        config.drive.dead_time
+    ),
+    real_parameter!(
+        51,
+        "v_resolution",
+        "Tachometer resolution of v_meas (0: exact)",
+        Some("m/s"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.v_resolution
+    ),
+    real_parameter!(
+        52,
+        "v_noise",
+        "Standard deviation of the Gaussian noise on v_meas",
+        Some("m/s"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.v_noise
+    ),
+    real_parameter!(
+        53,
+        "omega_resolution",
+        "Gyro resolution of omega_meas (0: exact)",
+        Some("rad/s"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.omega_resolution
+    ),
+    real_parameter!(
+        54,
+        "omega_noise",
+        "Standard deviation of the Gaussian noise on omega_meas",
+        Some("rad/s"),
+        Some(0.0),
+        Some(1.0),
+        config.sensors.omega_noise
+    ),
+    real_output!(
+        55,
+        "v_meas",
+        "Cart velocity as the rig's tachometer reads it (resolution, noise; v without them)",
+        Some("m/s"),
+        |m: &PlantFmu| m.outputs().v_meas
+    ),
+    real_output!(
+        56,
+        "omega_meas",
+        "Swing rate as the rig's gyro reads it (resolution, noise; omega without them)",
+        Some("rad/s"),
+        |m: &PlantFmu| m.outputs().omega_meas
+    ),
 ];
 
 /// The continuous states under Model Exchange, in the order of the state vector.
@@ -437,9 +500,14 @@ impl Model for PlantFmu {
             ("theta_resolution", s.theta_resolution),
             ("x_noise", s.x_noise),
             ("theta_noise", s.theta_noise),
+            ("v_resolution", s.v_resolution),
+            ("v_noise", s.v_noise),
+            ("omega_resolution", s.omega_resolution),
+            ("omega_noise", s.omega_noise),
             ("tau_drive", d.tau),
             ("F_drive_max", d.force_max),
             ("dF_drive_max", d.rate_max),
+            ("dead_time", d.dead_time),
         ];
         if let Some((name, value)) = rig.iter().find(|(_, v)| *v != 0.0) {
             return Err(format!(

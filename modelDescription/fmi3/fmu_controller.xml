@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CraneController" instantiationToken="{e8be1ea6-dd07-77d5-b2ce-4afd9a56139a}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CraneController" instantiationToken="{8487eebd-0299-17e3-ab58-62ccb2431a30}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -67,7 +67,7 @@
     <Float64Type name="m/s3" unit="m/s3"/>
     <Float64Type name="rad/s3" unit="rad/s3"/>
     <Int32Type name="Law" description="1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)" min="1" max="3"/>
-    <Int32Type name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay" min="1" max="2"/>
+    <Int32Type name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)" min="1" max="3"/>
     <Int32Type name="WuReading" description="1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec" min="1" max="3"/>
     <Int32Type name="LeiReading" description="1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)" min="1" max="2"/>
     <Int32Type name="Estimator" description="1 = measured: v and omega from the inputs (velocity sensors; the paper&apos;s setting); 2 = kalman: Kalman filter on x and theta alone (v and omega inputs ignored); 3 = levant: Levant&apos;s robust exact differentiator on x and theta alone (v and omega inputs ignored)" min="1" max="3"/>
@@ -91,7 +91,7 @@
     <Float64 name="k_a" valueReference="7" description="Trajectory acceleration coefficient k_a" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="1e-6" max="1000.0" start="0.8"/>
     <Float64 name="epsilon" valueReference="8" description="Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact" min="-1000.0" max="1000.0" start="0.1"/>
     <Float64 name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact" declaredType="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>
-    <Int32 name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay" causality="parameter" variability="fixed" initial="exact" declaredType="ForceSource" min="1" max="2" start="1"/>
+    <Int32 name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)" causality="parameter" variability="fixed" initial="exact" declaredType="ForceSource" min="1" max="3" start="1"/>
     <Float64 name="wu_k_d" valueReference="11" description="Wu et al.: k_d" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="1e-6" max="1000000.0" start="3.2"/>
     <Float64 name="wu_k_E" valueReference="12" description="Wu et al.: k_E" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="1e-6" max="1000000.0" start="1.4"/>
     <Float64 name="wu_k_p" valueReference="13" description="Wu et al.: k_p" causality="parameter" variability="fixed" initial="exact" declaredType="1/s2" min="1e-6" max="1000000.0" start="0.3"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CranePlant" instantiationToken="{9e578c17-dbc6-1463-0945-0618ff0c3fd0}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CranePlant" instantiationToken="{0f887648-7f70-d6c1-fa7c-069f41bd7d7e}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
   <UnitDefinitions>
@@ -96,6 +96,13 @@
     <Float64 name="der(v)" valueReference="41" description="Model Exchange: time derivative of v, the cart&apos;s acceleration" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="21"/>
     <Float64 name="der(theta)" valueReference="42" description="Model Exchange: time derivative of theta (= omega)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="22"/>
     <Float64 name="der(omega)" valueReference="43" description="Model Exchange: time derivative of omega, the swing&apos;s angular acceleration" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="23"/>
+    <Float64 name="dead_time" valueReference="50" description="Dead time of the drive: F reaches it that much later, 0 N before (0: none)" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="v_resolution" valueReference="51" description="Tachometer resolution of v_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="v_noise" valueReference="52" description="Standard deviation of the Gaussian noise on v_meas" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="omega_resolution" valueReference="53" description="Gyro resolution of omega_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="omega_noise" valueReference="54" description="Standard deviation of the Gaussian noise on omega_meas" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them)" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies="20"/>
@@ -107,6 +114,8 @@
     <Output valueReference="26"/>
     <Output valueReference="27"/>
     <Output valueReference="28"/>
+    <Output valueReference="55"/>
+    <Output valueReference="56"/>
     <ContinuousStateDerivative valueReference="40"/>
     <ContinuousStateDerivative valueReference="41"/>
     <ContinuousStateDerivative valueReference="42"/>
@@ -124,5 +133,7 @@
     <InitialUnknown valueReference="41"/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
+    <InitialUnknown valueReference="55"/>
+    <InitialUnknown valueReference="56"/>
   </ModelStructure>
 </fmiModelDescription>

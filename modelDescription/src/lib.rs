@@ -654,7 +654,9 @@ pub fn validate_schema(xml: &str, standard: Standard) -> Result<(), String> {
 /// first as an FMI 3.0 one (`--xml` too); `--any-glibc <library.so>
 /// <out.fmu>` packs one linked against this host's glibc (the benchmarks' comparison
 /// build only); `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
-/// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--check <file.fmu>` fails unless the `.fmu` was packed from
+/// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--ssv-with <name>
+/// <description> <out.ssv> NAME=VALUE...` a set of the values given ([`ssv::assigned`]:
+/// each checked against the table, as a master would set it); `--check <file.fmu>` fails unless the `.fmu` was packed from
 /// the sources now in the workspace ([`sources`]); `--docs <dir>` writes the FMU's
 /// `documentation/index.html` and `model.png` into `dir` ([`page`]).
 pub fn cli<M: Model>(model_dir: &str) {
@@ -682,6 +684,13 @@ pub fn cli<M: Model>(model_dir: &str) {
             .and_then(|text| {
                 std::fs::write(out, text).map_err(|e| format!("cannot write {out}: {e}"))
             }),
+        [flag, name, description, out, assignments @ ..] if flag == "--ssv-with" => {
+            ssv::assigned::<M>(assignments)
+                .and_then(|model| ssv::render(name, description, &model))
+                .and_then(|text| {
+                    std::fs::write(out, text).map_err(|e| format!("cannot write {out}: {e}"))
+                })
+        }
         [flag, fmu] if flag == "--check" => sources::check_current(Path::new(fmu), model_dir),
         [flag, dir] if flag == "--docs" => page::documentation::<M>(model_dir).and_then(|docs| {
             let dir = Path::new(dir);
@@ -695,6 +704,7 @@ pub fn cli<M: Model>(model_dir: &str) {
         _ => Err(
             "usage: [--fmi3] [--any-glibc] [--binary <platform>=<library>]... <library.so> \
                   <out.fmu> | [--fmi3] --xml <out.xml> | --ssv <name> <out.ssv> | \
+                  --ssv-with <name> <description> <out.ssv> NAME=VALUE... | \
                   --check <file.fmu> | --docs <dir>"
                 .into(),
         ),

@@ -202,6 +202,52 @@ pub fn apply<M: Model>(text: &str, prefix: &str, model: &mut M) -> Result<(), St
     Ok(())
 }
 
+/// A fresh instance of `M` with `assignments` (`name=value`) set through its table as a
+/// master would: a Real takes a number, a choice its code or its item's name, an Integer
+/// a number, a Boolean `true`/`false`; each a settable parameter, in its declared range.
+/// Every problem is named in the one error.
+pub fn assigned<M: Model>(assignments: &[String]) -> Result<M, String> {
+    let mut model = M::default();
+    let mut problems = Vec::new();
+    for assignment in assignments {
+        let Some((name, text)) = assignment.split_once('=') else {
+            problems.push(format!("{assignment:?}: not name=value"));
+            continue;
+        };
+        let Some(v) = M::variables().iter().find(|v| v.name == name) else {
+            problems.push(format!("{name}: no such variable"));
+            continue;
+        };
+        let Some(set) = v.set.filter(|_| settable(v)) else {
+            problems.push(format!("{name}: not a settable parameter"));
+            continue;
+        };
+        let value = match v.ty {
+            Type::Real { .. } => text.parse().ok().map(Value::Real),
+            Type::Integer { .. } => text.parse().ok().map(Value::Integer),
+            Type::Choice { items, .. } => text
+                .parse()
+                .ok()
+                .or_else(|| {
+                    let at = items.iter().position(|(item, _)| *item == text)?;
+                    i32::try_from(at + 1).ok()
+                })
+                .map(Value::Integer),
+            Type::Boolean => text.parse().ok().map(Value::Boolean),
+        };
+        match value.map(|value| v.check(value).map(|()| value)) {
+            Some(Ok(value)) => set(&mut model, value),
+            Some(Err(e)) => problems.push(format!("{name} = {text}: {e}")),
+            None => problems.push(format!("{name} = {text:?}: not a value of its type")),
+        }
+    }
+    if problems.is_empty() {
+        Ok(model)
+    } else {
+        Err(problems.join("; "))
+    }
+}
+
 /// Checks a shipped parameter set: the committed file `committed` is what [`render`]
 /// gives now, and setting it on a fresh instance through the table (names bare, and
 /// with `prefix`) gives a model whose every variable reads as the set's model does.

@@ -5,8 +5,8 @@ At each communication point t_k = k·h: read the plant's outputs, hand them to t
 controller, step the controller (it samples them and computes F_k), hand F_k to the
 plant and step the plant over [t_k, t_k + h]. That is the coupling of the Rust
 reference runner's `Coupling::GaussSeidel`. Load cases change only plant parameters.
-The controller reads the plant's sensors `x_meas`, `theta_meas` (exact unless the
-plant's sensor parameters are set, as the runner's measurement is); the results record
+The controller reads the plant's sensors `x_meas`, `v_meas`, `theta_meas`, `omega_meas`
+(exact unless the plant's sensor parameters are set, as the runner's measurement is); the results record
 the plant's true state.
 """
 
@@ -42,7 +42,7 @@ METHODS = {
 }
 SIGNALS = ["x", "v", "theta", "omega", "F_applied"]
 # Plant output -> controller input.
-COUPLING = [("x_meas", "x"), ("v", "v"), ("theta_meas", "theta"), ("omega", "omega"), ("F_applied", "F_applied")]
+COUPLING = [("x_meas", "x"), ("v_meas", "v"), ("theta_meas", "theta"), ("omega_meas", "omega"), ("F_applied", "F_applied")]
 
 
 @dataclass
@@ -88,6 +88,9 @@ class Slave:
             if variable.type in ("Integer", "Enumeration", "Int32"):
                 setter = self.fmu.setInteger if self.standard == 2 else self.fmu.setInt32
                 setter([variable.valueReference], [int(value)])
+            elif variable.type == "Boolean":
+                # An .ssv read by fmpy gives "true"/"false".
+                self.fmu.setBoolean([variable.valueReference], [value in (True, 1, "true", "1")])
             else:
                 self.set([variable.valueReference], [float(value)])
 

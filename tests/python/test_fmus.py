@@ -37,7 +37,7 @@ def test_choices_are_integers_that_say_what_each_code_means(plant_fmu, controlle
     # description (what fmpy shows) and declared type's description (which fmpy does not
     # read) give every code and its meaning.
     expected = {"disturbance": ["none", "paper"], "law": ["tde_smc", "wu", "lei"],
-                "force_source": ["applied", "own_output"], "wu_reading": ["literal", "product", "split"],
+                "force_source": ["applied", "own_output", "none"], "wu_reading": ["literal", "product", "split"],
                 "lei_reading": ["gains_on_cart", "gains_on_chi"],
                 "estimator": ["measured", "kalman", "levant"], "switching": ["sign", "sat", "tanh"]}
     seen = {}

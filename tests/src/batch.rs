@@ -3,7 +3,8 @@
 //! loops on FMUs imported once per process; one row of metrics per point. Each point
 //! instantiates both FMUs, sets its values, initialises them at t = 0 with the stop time,
 //! couples them by Gauss–Seidel (controller first; the controller reads the plant's
-//! sensors `x_meas`, `theta_meas`, as in every master of the project) and frees them.
+//! sensors `x_meas`, `v_meas`, `theta_meas`, `omega_meas`, as in every master of the
+//! project) and frees them.
 //!
 //! ```text
 //! t_s, M_p, θ_max, E_ss  crane::metrics::evaluate over the plant's true x, θ at t_0 … t_N,
@@ -19,7 +20,9 @@
 //! Values: a number for Real and Integer variables, `true`/`false` (or 1/0) for Boolean
 //! ones, and for a choice parameter (an Integer whose description lists
 //! `1 = name: …; 2 = name: …`) its code or its item name; an empty field leaves the
-//! variable at the FMU's start value.
+//! variable at the FMU's start value. One key belongs to the master: `master.F_applied`
+//! (`true` by default) wires the plant's `F_applied` to the controller; `false` leaves
+//! that input unwired, at 0 (a drive that reports no force).
 
 use crate::{Fmus, check, vr};
 use fmi::fmi2::import::Fmi2Import;
@@ -60,12 +63,23 @@ pub enum Value {
     Boolean(bool),
 }
 
-/// One column of the table: which FMU, which value reference, which type.
+/// One column of the table: which FMU (or the master), which value reference, which
+/// type.
 #[derive(Clone, Debug, PartialEq)]
 struct Column {
-    plant: bool,
+    target: Target,
     vr: u32,
     kind: Kind,
+}
+
+/// Where a column's value goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Target {
+    Plant,
+    Controller,
+    /// `master.F_applied`: whether the plant's `F_applied` reaches the controller (a
+    /// drive that reports its force; `false` leaves the input unwired, at 0).
+    ForceWire,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -254,8 +268,7 @@ impl<'a> Batch<'a> {
     /// Whether the FMUs take `values`: both instantiated, the values set, freed. The
     /// error is every refusal, each as the FMU logged it (name and allowed range).
     pub fn check(&self, tag: &str, values: &[Option<Value>]) -> Result<(), String> {
-        let (plant, controller) = self.configured(tag, values)?;
-        drop((plant, controller));
+        drop(self.configured(tag, values)?);
         Ok(())
     }
 
@@ -265,7 +278,9 @@ impl<'a> Batch<'a> {
         let mut row = Row::default();
         let outcome = self
             .configured(tag, values)
-            .and_then(|(plant, controller)| self.closed_loop(tag, plant, controller, settings));
+            .and_then(|(plant, controller, wired)| {
+                self.closed_loop(tag, plant, controller, wired, settings)
+            });
         match outcome {
             Ok((samples, p_d, failed)) => {
                 row = metrics(&samples, p_d, settings.band);
@@ -288,13 +303,15 @@ impl<'a> Batch<'a> {
         row
     }
 
-    /// Both FMUs instantiated as `plant-<tag>`, `controller-<tag>` with `values` set.
+    /// Both FMUs instantiated as `plant-<tag>`, `controller-<tag>` with `values` set,
+    /// and whether `F_applied` is wired.
     fn configured(
         &self,
         tag: &str,
         values: &[Option<Value>],
-    ) -> Result<(InstanceCS, InstanceCS), String> {
+    ) -> Result<(InstanceCS, InstanceCS, bool), String> {
         let names = [format!("plant-{tag}"), format!("controller-{tag}")];
+        let mut wired = true;
         let instance = |fmu: &Fmi2Import, name: &str| {
             check(
                 &format!("instantiate {name}"),
@@ -306,10 +323,13 @@ impl<'a> Batch<'a> {
         let mut problems = Vec::new();
         for ((c, key), value) in self.columns.iter().zip(&self.keys).zip(values) {
             let Some(value) = value else { continue };
-            let (target, name) = if c.plant {
-                (&mut plant, &names[0])
-            } else {
-                (&mut controller, &names[1])
+            let (target, name) = match c.target {
+                Target::Plant => (&mut plant, &names[0]),
+                Target::Controller => (&mut controller, &names[1]),
+                Target::ForceWire => {
+                    wired = *value == Value::Boolean(true);
+                    continue;
+                }
             };
             let status = match *value {
                 Value::Real(x) => target.set_real(&[c.vr], &[x]),
@@ -324,7 +344,7 @@ impl<'a> Batch<'a> {
             }
         }
         if problems.is_empty() {
-            Ok((plant, controller))
+            Ok((plant, controller, wired))
         } else {
             Err(problems.join("; "))
         }
@@ -337,6 +357,7 @@ impl<'a> Batch<'a> {
         tag: &str,
         mut plant: InstanceCS,
         mut controller: InstanceCS,
+        wired: bool,
         settings: &Settings,
     ) -> Result<Loop, String> {
         let (p, c) = (&self.fmus.plant, &self.fmus.controller);
@@ -368,6 +389,9 @@ impl<'a> Batch<'a> {
                 plant
                     .get_real(&truth, &mut state)
                     .map_err(|e| ("plant", "outputs", e))?;
+                if !wired {
+                    y[4] = 0.0;
+                }
                 controller
                     .set_real(&u_in, &y)
                     .map_err(|e| ("controller", "inputs", e))?;
@@ -414,10 +438,22 @@ fn column(fmus: &Fmus, key: &str) -> Result<Column, String> {
     let (fmu, name) = key.split_once('.').ok_or(format!(
         "{key}: not <fmu>.<variable> (plant.m, controller.law)"
     ))?;
-    let (plant, import) = match fmu {
-        "plant" => (true, &fmus.plant),
-        "controller" => (false, &fmus.controller),
-        other => return Err(format!("{key}: no FMU {other:?} (plant, controller)")),
+    let (target, import) = match fmu {
+        "plant" => (Target::Plant, &fmus.plant),
+        "controller" => (Target::Controller, &fmus.controller),
+        "master" if name == "F_applied" => {
+            return Ok(Column {
+                target: Target::ForceWire,
+                vr: 0,
+                kind: Kind::Boolean,
+            });
+        }
+        "master" => return Err(format!("{key}: the master's only setting is F_applied")),
+        other => {
+            return Err(format!(
+                "{key}: no FMU {other:?} (plant, controller, master)"
+            ));
+        }
     };
     let md = import.model_description();
     let v = md.model_variable_by_name(name).map_err(|_| {
@@ -446,7 +482,7 @@ fn column(fmus: &Fmus, key: &str) -> Result<Column, String> {
         other => return Err(format!("{key}: a {other:?} parameter cannot be set here")),
     };
     Ok(Column {
-        plant,
+        target,
         vr: v.value_reference,
         kind,
     })

@@ -82,13 +82,13 @@ pub struct Sample {
 }
 
 /// The plant's outputs the controller reads, and the controller's inputs they feed: the
-/// sensors `x_meas`, `theta_meas` (equal to `x`, `theta` unless the plant's sensor
-/// parameters are set, as the reference runner's measurement is).
+/// sensors `x_meas`, `v_meas`, `theta_meas`, `omega_meas` (equal to the state unless the
+/// plant's sensor parameters are set, as the reference runner's measurement is).
 pub(crate) const COUPLING: [(&str, &str); 5] = [
     ("x_meas", "x"),
-    ("v", "v"),
+    ("v_meas", "v"),
     ("theta_meas", "theta"),
-    ("omega", "omega"),
+    ("omega_meas", "omega"),
     ("F_applied", "F_applied"),
 ];
 

@@ -85,18 +85,53 @@ fn the_paper_cases_give_the_reference_runners_metrics_exactly() {
 }
 
 #[test]
+fn an_unwired_f_applied_is_the_estimate_without_the_force() {
+    // A lagging drive that reports its force: leaving F_applied unwired (master.F_applied
+    // = false) is force_source = none wired, to the bit; wired, the force changes it.
+    let fmus = Fmus::import();
+    let keys = [
+        "plant.tau_drive",
+        "plant.dead_time",
+        "plant.disturbance",
+        "controller.force_source",
+        "master.F_applied",
+    ]
+    .map(String::from);
+    let batch = Batch::new(&fmus, &keys).unwrap();
+    let settings = Settings {
+        stop_time: 3.0,
+        ..Settings::DEFAULT
+    };
+    let row = |fields: [&str; 5]| {
+        let values = batch.parse(&fields).unwrap();
+        batch.run(&fields.join("-"), &values, &settings)
+    };
+    let unwired = row(["0.02", "0.002", "paper", "applied", "false"]);
+    let none = row(["0.02", "0.002", "paper", "none", "true"]);
+    let wired = row(["0.02", "0.002", "paper", "applied", "true"]);
+    assert_eq!(unwired.error, None);
+    assert_eq!(format!("{unwired:?}"), format!("{none:?}"));
+    assert_ne!(
+        wired.theta_max_deg.to_bits(),
+        none.theta_max_deg.to_bits(),
+        "{wired:?}"
+    );
+}
+
+#[test]
 fn unknown_keys_and_bad_values_are_refused_with_every_problem_named() {
     let fmus = Fmus::import();
     let e = Batch::new(
         &fmus,
-        &["plant.mass", "crane.m", "controller.F", "L"].map(String::from),
+        &["plant.mass", "crane.m", "controller.F", "L", "master.F"].map(String::from),
     )
     .unwrap_err();
     for expected in [
         "plant.mass: plant has no variable \"mass\"; its parameters: M, m, L",
-        "crane.m: no FMU \"crane\" (plant, controller)",
+        "crane.m: no FMU \"crane\" (plant, controller, master)",
         "controller.F: F is not a parameter",
         "L: not <fmu>.<variable>",
+        "master.F: the master's only setting is F_applied",
     ] {
         assert!(e.contains(expected), "{e}\nshould say {expected}");
     }

@@ -53,15 +53,15 @@ impl Measurement {
     }
 }
 
-/// What the controller receives from the plant: the positions as the rig's sensors read
-/// them (the true ones with ideal sensors), the velocities, and `F_applied`.
+/// What the controller receives from the plant: the sensors' readings (the true state
+/// with ideal sensors) and `F_applied`.
 impl From<&PlantOutputs> for Measurement {
     fn from(y: &PlantOutputs) -> Self {
         Self {
             x: y.x_meas,
-            v: y.state.v,
+            v: y.v_meas,
             theta: y.theta_meas,
-            omega: y.state.omega,
+            omega: y.omega_meas,
             f_applied: y.f_applied,
         }
     }

@@ -20,6 +20,16 @@
 //! delay (Jacobi) the pair no longer matches and the loop diverges (SPEC §5; the
 //! tests show it). At the first sample there is no past: `Ñ = 0` (start at rest).
 //!
+//! Behind a drive that lags (`F_a` follows the command with a time constant `τ`), the
+//! applied force in (8) closes a loop of unit gain: `F_k = F_applied,k + Λ (u_k − ẍ_k)`
+//! makes the force the integral of `Λ/τ (u − ẍ)`, and through the cart
+//! (`ẍ ≈ F_a / M_act`) its only restoring term: a pole at `−Λ / (M_act τ)`. The paper's
+//! `Λ = 35` and no drive put it at the sampling rate; the deployable `Λ = 5` with
+//! `M_act ≈ 25 kg` and `τ = 20 ms` put it at 10 rad/s, among the sliding loop's `k`,
+//! `k_x` and a short rope's swing, and the loop diverges (`docs/deployment.md`, "A drive
+//! that lags"). [`ForceSource::None`] drops the force from (8): `F = Λ(u − ẍ)` has no
+//! such loop (it is what an unwired `F_applied = 0` computes).
+//!
 //! The reference is eq. (23) ([`crate::trajectory`]), with `∫θ` integrated by the
 //! trapezoidal rule over the samples.
 //!
@@ -54,6 +64,9 @@ pub enum ForceSource {
     Applied,
     /// The controller's own previous output (right only without coupling delay).
     OwnOutput,
+    /// No force: `Ñ = −Λ ẍ`, the acceleration feedback alone (module docs: for a drive
+    /// whose lag slows the estimate's force loop into the swing's band).
+    None,
 }
 
 /// The switching function of (18).
@@ -192,6 +205,7 @@ impl Controller for TdeSmc {
             let force = match force_source {
                 ForceSource::Applied => y.f_applied,
                 ForceSource::OwnOutput => mem.force,
+                ForceSource::None => 0.0,
             };
             force - lambda * x_dd
         });

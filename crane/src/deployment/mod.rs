@@ -32,6 +32,9 @@ pub struct Scenario {
     pub position_only: bool,
     /// The drive.
     pub drive: DriveParams,
+    /// The drive reports the force it applied: `F_applied` reaches the controller (else
+    /// the controller reads 0 there, an input left unwired).
+    pub reports_force: bool,
     /// Communication step [s].
     pub h: f64,
 }
@@ -43,13 +46,14 @@ pub const RIG_SENSORS: SensorParams = SensorParams {
     x_noise: 2e-4,
     theta_noise: 0.1 * std::f64::consts::PI / 180.0,
     seed: 2026,
+    ..SensorParams::IDEAL
 };
 
 /// The rig's drive (R2, R3).
 pub const RIG_DRIVE: DriveParams = DriveParams {
     tau: 5e-3,
     force_max: 200.0,
-    rate_max: 0.0,
+    ..DriveParams::IDEAL
 };
 
 /// The four scenarios of the issue.
@@ -59,6 +63,7 @@ pub const SCENARIOS: [Scenario; 4] = [
         sensors: SensorParams::IDEAL,
         position_only: false,
         drive: DriveParams::IDEAL,
+        reports_force: true,
         h: 1e-3,
     },
     Scenario {
@@ -66,6 +71,7 @@ pub const SCENARIOS: [Scenario; 4] = [
         sensors: RIG_SENSORS,
         position_only: true,
         drive: DriveParams::IDEAL,
+        reports_force: true,
         h: 1e-3,
     },
     Scenario {
@@ -73,6 +79,7 @@ pub const SCENARIOS: [Scenario; 4] = [
         sensors: RIG_SENSORS,
         position_only: true,
         drive: RIG_DRIVE,
+        reports_force: true,
         h: 1e-3,
     },
     Scenario {
@@ -80,6 +87,7 @@ pub const SCENARIOS: [Scenario; 4] = [
         sensors: RIG_SENSORS,
         position_only: true,
         drive: RIG_DRIVE,
+        reports_force: true,
         h: 1e-2,
     },
 ];
@@ -226,6 +234,9 @@ pub fn simulate(
             let t = k as f64 * h;
             let y = *plant.outputs();
             let mut seen = Measurement::from(&y);
+            if !scenario.reports_force {
+                seen.f_applied = 0.0;
+            }
             if scenario.position_only {
                 // Backward differences of the readings, for a law that needs velocities.
                 let (x0, th0) = previous.unwrap_or((y.x_meas, y.theta_meas));

@@ -437,7 +437,7 @@ fn estimators(out: &mut String) {
         let (mut sv, mut so, mut sa, mut n) = (0.0, 0.0, 0.0, 0.0);
         let mut last: Option<(f64, f64)> = None;
         for (k, s) in truth.iter().enumerate() {
-            let (x, theta) = sensors.measure(s.x, s.theta);
+            let crate::rig::Reading { x, theta, .. } = sensors.measure(s.x, s.theta, s.v, s.omega);
             let y = Measurement {
                 x,
                 theta,
