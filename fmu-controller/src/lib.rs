@@ -84,6 +84,21 @@ impl ControllerFmu {
     }
 }
 
+impl ControllerFmu {
+    /// A set the tuner wrote, as the deployment study runs it
+    /// ([`crane::deployment::TUNED`]; `docs/deployment/tuned/<rig>.ssv` sets the same).
+    pub fn tuned(set: &crane::deployment::Tuned) -> Self {
+        let defaults = Self::default();
+        Self {
+            tde: set.tde,
+            estimator: set.estimator,
+            limit_force: set.f_max.is_some(),
+            f_max: set.f_max.unwrap_or(defaults.f_max),
+            ..defaults
+        }
+    }
+}
+
 const LAWS: &[(&str, &str)] = &[
     (
         "tde_smc",
@@ -718,7 +733,7 @@ mod tests {
         let mut fmu = ControllerFmu::deployable();
         fmu.initialize(0.0).unwrap();
         let mut study = crane::deployment::Candidate::Deployable
-            .controller()
+            .controller(2)
             .unwrap();
         for k in 0..3000 {
             let t = k as f64 * 1e-3;

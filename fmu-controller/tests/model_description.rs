@@ -2,6 +2,7 @@
 //! a change to the variable table must show up in review.
 
 use fmu_controller::ControllerFmu;
+use model_description::ssv::Value;
 
 #[test]
 fn golden_model_description_is_current() {
@@ -56,6 +57,65 @@ fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
                 set.name
             );
         }
+    }
+}
+
+#[test]
+fn the_studys_tuned_sets_are_the_tuners_files() {
+    use fmi_export::Model;
+    let sets = crane::deployment::TUNED.iter();
+    for (set, spec) in sets.zip(crane::deployment::RIG_SPECS) {
+        let path = format!(
+            "{}/../docs/deployment/tuned/{spec}.ssv",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let committed = std::fs::read_to_string(&path).unwrap();
+        let mut applied = ControllerFmu::default();
+        model_description::ssv::apply(&committed, "controller.", &mut applied).unwrap();
+        let study = ControllerFmu::tuned(set);
+        for v in ControllerFmu::variables() {
+            assert_eq!(
+                (v.get)(&applied),
+                (v.get)(&study),
+                "{path} and crane::deployment::TUNED differ in {}",
+                v.name
+            );
+        }
+    }
+}
+
+#[test]
+fn the_ssv_with_command_sets_what_it_is_given_and_names_what_it_refuses() {
+    let given = [
+        "Lambda=5",
+        "switching=sat",
+        "limit_force=true",
+        "force_source=3",
+    ];
+    let fmu: ControllerFmu = model_description::ssv::assigned(&given.map(String::from)).unwrap();
+    let text = model_description::ssv::render("t", "d", &fmu).unwrap();
+    let mut back = ControllerFmu::default();
+    model_description::ssv::apply(&text, "", &mut back).unwrap();
+    for (name, value) in model_description::ssv::parameters(&text).unwrap() {
+        let want = match name.as_str() {
+            "Lambda" => Value::Real(5.0),
+            "switching" => Value::Integer(2),
+            "limit_force" => Value::Boolean(true),
+            "force_source" => Value::Integer(3),
+            other => panic!("{other} was not given"),
+        };
+        assert_eq!(value, want, "{name}");
+    }
+    let bad = ["k=fast", "phi=-1", "nope=1", "F=2", "tau_N"].map(String::from);
+    let e = model_description::ssv::assigned::<ControllerFmu>(&bad).unwrap_err();
+    for named in [
+        "k = \"fast\": not a value of its type",
+        "phi: phi = -1 is out of range",
+        "nope: no such variable",
+        "F: not a settable parameter",
+        "\"tau_N\": not name=value",
+    ] {
+        assert!(e.contains(named), "{e}\nshould say {named}");
     }
 }
 

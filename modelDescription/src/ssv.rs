@@ -237,7 +237,7 @@ pub fn assigned<M: Model>(assignments: &[String]) -> Result<M, String> {
         };
         match value.map(|value| v.check(value).map(|()| value)) {
             Some(Ok(value)) => set(&mut model, value),
-            Some(Err(e)) => problems.push(format!("{name} = {text}: {e}")),
+            Some(Err(e)) => problems.push(format!("{name}: {e}")),
             None => problems.push(format!("{name} = {text:?}: not a value of its type")),
         }
     }

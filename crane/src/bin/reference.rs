@@ -67,7 +67,7 @@ fn rig_deployable(coupling: Coupling) -> Trace {
     config.drive = rig.drive;
     let mut plant = Plant::new(config).expect("the rig's plant is valid");
     let mut controller = deployment::Candidate::Deployable
-        .controller()
+        .controller(2)
         .expect("the deployable set is valid");
     runner::run(
         &mut plant,

@@ -8,10 +8,16 @@
 //! A rig without velocity sensors gives a law that needs `ẋ`, `θ̇` the backward
 //! differences of the measured positions; a law with an estimator ignores them. The
 //! drive reports the force it applied (`F_applied`).
+//!
+//! Four harsher rigs ([`RIGS`], `R4` … `R7`, the specs `studies/rigs/*.toml` of the
+//! tuner) add drives that lag 20–100 ms with dead time, that saturate at 100–150 N and
+//! report no force, cheap sensors, velocity sensors and steps of 2–5 ms; on them the
+//! tuner's set for each rig ([`TUNED`], `docs/deployment/tuned/<rig>.ssv`) runs beside
+//! the three controllers.
 
 use crate::control::{
-    ControlOutput, Controller, Estimator, EstimatorChoice, EstimatorParams, Law, Limited,
-    Measurement, Observed, Switching, TdeSmc, TdeSmcParams, Wu, WuParams,
+    ControlOutput, Controller, Estimator, EstimatorChoice, EstimatorParams, ForceSource, Law,
+    Limited, Measurement, Observed, Switching, TdeSmc, TdeSmcParams, Wu, WuParams,
 };
 use crate::error::Error;
 use crate::plant::{DisturbanceModel, Plant, PlantConfig, State};
@@ -92,6 +98,198 @@ pub const SCENARIOS: [Scenario; 4] = [
     },
 ];
 
+/// The harsher rigs: the specs `studies/rigs/{slow-drive, cheap-sensors, tachometer,
+/// harsh}.toml` (a test keeps them equal).
+pub const RIGS: [Scenario; 4] = [
+    Scenario {
+        name: "R4",
+        sensors: RIG_SENSORS_TUNER,
+        position_only: true,
+        drive: DriveParams {
+            tau: 0.02,
+            dead_time: 0.002,
+            force_max: 150.0,
+            rate_max: 0.0,
+        },
+        reports_force: true,
+        h: 1e-3,
+    },
+    Scenario {
+        name: "R5",
+        sensors: CHEAP_SENSORS,
+        position_only: true,
+        drive: RIG_DRIVE,
+        reports_force: true,
+        h: 1e-3,
+    },
+    Scenario {
+        name: "R6",
+        sensors: SensorParams {
+            v_noise: 2e-3,
+            omega_noise: 5e-3,
+            ..RIG_SENSORS_TUNER
+        },
+        position_only: false,
+        drive: DriveParams {
+            tau: 0.08,
+            dead_time: 0.005,
+            force_max: 100.0,
+            rate_max: 2000.0,
+        },
+        reports_force: false,
+        h: 2e-3,
+    },
+    Scenario {
+        name: "R7",
+        sensors: CHEAP_SENSORS,
+        position_only: true,
+        drive: DriveParams {
+            tau: 0.1,
+            dead_time: 0.005,
+            force_max: 100.0,
+            rate_max: 2000.0,
+        },
+        reports_force: false,
+        h: 5e-3,
+    },
+];
+
+/// The tuner's set for each of [`RIGS`]: `scripts/tune.sh studies/rigs/<spec>.toml`
+/// wrote `docs/deployment/tuned/<spec>.ssv` (with its report, `<spec>.md`), and these
+/// are its values (a test in `fmu-controller` keeps them equal).
+pub const TUNED: [Tuned; 4] = [
+    // slow-drive
+    Tuned {
+        tde: TdeSmcParams {
+            lambda: 5.0,
+            k_x: 5.0,
+            k: 5.0,
+            tau_n: 0.1,
+            switching: Switching::Saturation,
+            trajectory: TrajectoryParams {
+                epsilon: 4.0,
+                theta_washout: 2.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        },
+        estimator: EstimatorParams {
+            choice: EstimatorChoice::Kalman,
+            q_x: 1.0,
+            q_theta: 10.0,
+            sigma_x: 0.00020207259421636903,
+            sigma_theta: 0.0017679295800455401,
+            ..EstimatorParams::MEASURED
+        },
+        f_max: Some(150.0),
+    },
+    // cheap-sensors
+    Tuned {
+        tde: TdeSmcParams {
+            lambda: 3.0,
+            k_x: 5.0,
+            k: 5.0,
+            tau_n: 0.1,
+            switching: Switching::Saturation,
+            trajectory: TrajectoryParams {
+                epsilon: 4.0,
+                theta_washout: 2.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        },
+        estimator: EstimatorParams {
+            choice: EstimatorChoice::Kalman,
+            q_x: 1.0,
+            q_theta: 10.0,
+            sigma_x: 0.001010362971081845,
+            sigma_theta: 0.008787941074753138,
+            ..EstimatorParams::MEASURED
+        },
+        f_max: Some(200.0),
+    },
+    // tachometer
+    Tuned {
+        tde: TdeSmcParams {
+            lambda: 5.0,
+            k: 10.0,
+            tau_n: 0.1,
+            switching: Switching::Saturation,
+            force_source: ForceSource::None,
+            trajectory: TrajectoryParams {
+                epsilon: 4.0,
+                theta_washout: 2.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        },
+        estimator: EstimatorParams {
+            choice: EstimatorChoice::Kalman,
+            q_x: 1.0,
+            q_theta: 10.0,
+            sigma_x: 0.00020207259421636903,
+            sigma_theta: 0.0017679295800455401,
+            ..EstimatorParams::MEASURED
+        },
+        f_max: Some(100.0),
+    },
+    // harsh
+    Tuned {
+        tde: TdeSmcParams {
+            lambda: 5.0,
+            k_x: 7.0,
+            k: 7.0,
+            tau_n: 0.1,
+            switching: Switching::Saturation,
+            force_source: ForceSource::None,
+            trajectory: TrajectoryParams {
+                epsilon: 4.0,
+                theta_washout: 2.0,
+                ..TrajectoryParams::PAPER
+            },
+            ..TdeSmcParams::PAPER
+        },
+        estimator: EstimatorParams {
+            choice: EstimatorChoice::Kalman,
+            q_x: 10.0,
+            q_theta: 100.0,
+            sigma_x: 0.001010362971081845,
+            sigma_theta: 0.008787941074753138,
+            ..EstimatorParams::MEASURED
+        },
+        f_max: Some(100.0),
+    },
+];
+
+/// The specs of [`RIGS`] under `studies/rigs/`, in order.
+pub const RIG_SPECS: [&str; 4] = ["slow-drive", "cheap-sensors", "tachometer", "harsh"];
+
+/// The study's sensors as the tuner's specs write them (θ's resolution 8.7e-4 rad).
+const RIG_SENSORS_TUNER: SensorParams = SensorParams {
+    theta_resolution: 8.7e-4,
+    theta_noise: 1.75e-3,
+    ..RIG_SENSORS
+};
+
+/// Sensors 5× the study's: x in 0.5 mm steps with σ 1 mm, θ in 0.2° steps with σ 0.5°.
+const CHEAP_SENSORS: SensorParams = SensorParams {
+    x_resolution: 5e-4,
+    x_noise: 1e-3,
+    theta_resolution: 3.49e-3,
+    theta_noise: 8.73e-3,
+    ..RIG_SENSORS
+};
+
+/// Scenario `index` of the study: [`SCENARIOS`], then [`RIGS`].
+pub fn scenario(index: usize) -> &'static Scenario {
+    SCENARIOS
+        .get(index)
+        .unwrap_or_else(|| &RIGS[index - SCENARIOS.len()])
+}
+
+/// How many scenarios the study has.
+pub const SCENARIO_COUNT: usize = SCENARIOS.len() + RIGS.len();
+
 /// Payload masses of the load map [kg].
 pub const MASSES: [f64; 8] = [1.0, 2.0, 5.0, 8.0, 14.0, 20.0, 30.0, 40.0];
 /// Cable lengths of the load map [m].
@@ -101,7 +299,7 @@ pub const SECONDS: f64 = 20.0;
 /// Target [m].
 const P_D: f64 = 3.0;
 
-/// The three controllers of the study.
+/// The controllers of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Candidate {
     /// The paper's TDE-SMC with ϵ = 4.
@@ -110,11 +308,30 @@ pub enum Candidate {
     Deployable,
     /// Wu et al. (nominal model).
     Wu,
+    /// The tuner's set for the rig ([`TUNED`]; on [`RIGS`] only).
+    Tuned,
 }
 
 impl Candidate {
-    /// All three.
+    /// The three of every scenario.
     pub const ALL: [Candidate; 3] = [Candidate::Paper, Candidate::Deployable, Candidate::Wu];
+
+    /// Those of [`RIGS`]: the three and the tuner's set.
+    pub const ON_RIGS: [Candidate; 4] = [
+        Candidate::Paper,
+        Candidate::Deployable,
+        Candidate::Wu,
+        Candidate::Tuned,
+    ];
+
+    /// The controllers of scenario `index`.
+    pub fn of(index: usize) -> &'static [Candidate] {
+        if index < SCENARIOS.len() {
+            &Self::ALL
+        } else {
+            &Self::ON_RIGS
+        }
+    }
 
     /// Name in the tables.
     pub fn name(self) -> &'static str {
@@ -122,11 +339,12 @@ impl Candidate {
             Candidate::Paper => "paper (ϵ = 4)",
             Candidate::Deployable => "deployable",
             Candidate::Wu => "Wu et al.",
+            Candidate::Tuned => "tuned",
         }
     }
 
-    /// A fresh controller.
-    pub fn controller(self) -> Result<Observed, Error> {
+    /// A fresh controller for scenario `index`.
+    pub fn controller(self, index: usize) -> Result<Observed, Error> {
         let (law, estimator) = match self {
             Candidate::Paper => (
                 Law::TdeSmc(TdeSmc::new(TdeSmcParams {
@@ -146,10 +364,43 @@ impl Candidate {
                 Law::Wu(Wu::new(WuParams::PAPER)?),
                 EstimatorParams::MEASURED,
             ),
+            Candidate::Tuned => {
+                let set = index
+                    .checked_sub(SCENARIOS.len())
+                    .and_then(|i| TUNED.get(i))
+                    .ok_or(Error::Parameter {
+                        name: "scenario",
+                        value: index as f64,
+                        allowed: "a rig of RIGS (the tuner's sets)",
+                    })?;
+                return set.controller();
+            }
         };
         Ok(Observed {
             estimator: Estimator::new(estimator)?,
             controller: Limited::new(law, None)?,
+        })
+    }
+}
+
+/// A set the tuner wrote (`scripts/tune.sh`): the TDE-SMC, its estimator and the
+/// controller's own force limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tuned {
+    /// The gains, the trajectory and the rig options.
+    pub tde: TdeSmcParams,
+    /// Where `ẋ`, `θ̇` come from.
+    pub estimator: EstimatorParams,
+    /// `limit_force` with `F_max` (`None`: off).
+    pub f_max: Option<f64>,
+}
+
+impl Tuned {
+    /// A fresh controller of the set.
+    pub fn controller(&self) -> Result<Observed, Error> {
+        Ok(Observed {
+            estimator: Estimator::new(self.estimator)?,
+            controller: Limited::new(Law::TdeSmc(TdeSmc::new(self.tde)?), self.f_max)?,
         })
     }
 }
@@ -305,7 +556,7 @@ fn metrics(samples: &[Sample], diverged: bool) -> RunMetrics {
 /// One point of the study: scenario, controller, load, metrics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {
-    /// Index into [`SCENARIOS`].
+    /// Index of [`scenario`].
     pub scenario: usize,
     /// The controller.
     pub candidate: Candidate,
@@ -319,25 +570,27 @@ pub struct Point {
 
 /// One point of the map.
 fn point(scenario: usize, candidate: Candidate, m: f64, l: f64) -> Point {
-    let controller = candidate.controller().expect("the study's gains are valid");
+    let controller = candidate
+        .controller(scenario)
+        .expect("the study's gains are valid");
     Point {
         scenario,
         candidate,
         m,
         l,
-        metrics: run(&SCENARIOS[scenario], m, l, controller),
+        metrics: run(self::scenario(scenario), m, l, controller),
     }
 }
 
-/// Every point of the study: the 4 scenarios × 3 controllers × 48 loads, one thread
-/// per scenario.
+/// Every point of the study: the 4 scenarios × 3 controllers and the 4 rigs × 4
+/// controllers, × 48 loads, one thread per scenario.
 pub fn map() -> Vec<Point> {
     let per_scenario: Vec<Vec<Point>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..SCENARIOS.len())
+        let handles: Vec<_> = (0..SCENARIO_COUNT)
             .map(|scenario| {
                 scope.spawn(move || {
                     let mut points = Vec::new();
-                    for candidate in Candidate::ALL {
+                    for &candidate in Candidate::of(scenario) {
                         for &m in &MASSES {
                             for &l in &LENGTHS {
                                 points.push(point(scenario, candidate, m, l));
@@ -374,10 +627,10 @@ mod tests {
         let lines: Vec<&str> = committed.lines().collect();
         assert_eq!(
             lines.len(),
-            1 + SCENARIOS.len() * 3 * MASSES.len() * LENGTHS.len()
+            1 + (SCENARIOS.len() * 3 + RIGS.len() * 4) * MASSES.len() * LENGTHS.len()
         );
-        for scenario in 0..SCENARIOS.len() {
-            for candidate in Candidate::ALL {
+        for scenario in 0..SCENARIO_COUNT {
+            for &candidate in Candidate::of(scenario) {
                 for (m, l) in [(8.0, 1.2), (1.0, 3.0)] {
                     let row = report::csv_row(&point(scenario, candidate, m, l));
                     assert!(
@@ -387,6 +640,72 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_rigs_are_the_tuners_specs() {
+        // The specs' `key = value` lines, read plainly (they are flat TOML).
+        for (rig, spec) in RIGS.iter().zip(RIG_SPECS) {
+            let path = format!("{}/../studies/rigs/{spec}.toml", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(&path).expect("a rig's spec");
+            let mut section = "";
+            let mut values = std::collections::HashMap::new();
+            for line in text
+                .lines()
+                .map(|l| l.split('#').next().unwrap_or("").trim())
+            {
+                if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+                    section = name;
+                } else if let Some((key, value)) = line.split_once('=') {
+                    values.insert(
+                        format!("{section}.{}", key.trim()),
+                        value.trim().to_string(),
+                    );
+                }
+            }
+            let number = |key: &str| -> f64 {
+                values[key]
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{spec}: {key}"))
+            };
+            let (s, d) = (&rig.sensors, &rig.drive);
+            for (key, want) in [
+                ("sensors.x_resolution", s.x_resolution),
+                ("sensors.x_noise", s.x_noise),
+                ("sensors.theta_resolution", s.theta_resolution),
+                ("sensors.theta_noise", s.theta_noise),
+                ("drive.tau", d.tau),
+                ("drive.dead_time", d.dead_time),
+                ("drive.F_max", d.force_max),
+                ("drive.dF_max", d.rate_max),
+                ("loop.step", rig.h),
+                ("target.P_d", P_D),
+            ] {
+                assert_eq!(number(key), want, "{spec}: {key}");
+            }
+            assert_eq!(
+                values["sensors.velocity"] == "true",
+                !rig.position_only,
+                "{spec}"
+            );
+            assert_eq!(
+                values["drive.reports_force"] == "true",
+                rig.reports_force,
+                "{spec}"
+            );
+            if !rig.position_only {
+                assert_eq!(number("sensors.v_noise"), s.v_noise, "{spec}");
+                assert_eq!(number("sensors.omega_noise"), s.omega_noise, "{spec}");
+            }
+            assert_eq!(
+                values["loads.m"], "[1.0, 40.0]",
+                "{spec}: the study's masses"
+            );
+            assert_eq!(
+                values["loads.L"], "[0.5, 3.0]",
+                "{spec}: the study's lengths"
+            );
         }
     }
 

@@ -1,8 +1,8 @@
 //! The Markdown of `docs/deployment.md` and its SVG figures, every number measured now.
 
 use super::{
-    Candidate, LENGTHS, MASSES, Point, RIG_SENSORS, RunMetrics, SCENARIOS, Sample, deployable, map,
-    run, simulate,
+    Candidate, LENGTHS, MASSES, Point, RIG_SENSORS, RIGS, RunMetrics, SCENARIOS, Sample, Scenario,
+    deployable, map, run, simulate,
 };
 use crate::control::{
     Controller, Estimator, EstimatorChoice, EstimatorParams, Law, Limited, Measurement, Observed,
@@ -22,6 +22,8 @@ pub fn report() -> (String, Vec<(String, String)>) {
     header(&mut out);
     targets(&mut out, &points);
     summaries(&mut out, &points);
+    rigs(&mut out, &points);
+    lagging_drive(&mut out);
     ablation(&mut out);
     estimators(&mut out);
     washout(&mut out);
@@ -272,6 +274,209 @@ fn summaries(out: &mut String, points: &[Point]) {
         }
     }
     out.push('\n');
+}
+
+/// What a rig's drive and sensing are, in words.
+fn describe(s: &Scenario) -> (String, String) {
+    let r = &s.sensors;
+    let mut sensing = format!(
+        "x in {} mm steps, σ {} mm; θ in {:.2}° steps, σ {:.2}°",
+        1e3 * r.x_resolution,
+        1e3 * r.x_noise,
+        r.theta_resolution.to_degrees(),
+        r.theta_noise.to_degrees()
+    );
+    if !s.position_only {
+        let _ = write!(
+            sensing,
+            "; ẋ, θ̇ measured, σ {} mm/s, {:.2}°/s",
+            1e3 * r.v_noise,
+            r.omega_noise.to_degrees()
+        );
+    }
+    let d = &s.drive;
+    let mut drive = format!(
+        "{} ms lag, {} ms dead time, \\|F\\| ≤ {} N",
+        1e3 * d.tau,
+        1e3 * d.dead_time,
+        d.force_max
+    );
+    if d.rate_max > 0.0 {
+        let _ = write!(drive, ", {} N/s", d.rate_max);
+    }
+    drive += if s.reports_force {
+        ", force reported"
+    } else {
+        ", no force reported"
+    };
+    (sensing, drive)
+}
+
+/// The issue's targets on a harsher rig, against the paper's law on R0 at each load:
+/// (diverged, rest RMS, rest p-p, final error, t_s over its limit, θ_max excess), the
+/// worst over the loads.
+fn rig_targets(points: &[Point], s: usize, candidate: Candidate) -> [f64; 6] {
+    let paper_r0 = of(points, 0, Candidate::Paper);
+    let ps = of(points, s, candidate);
+    let reference = |p: &Point| {
+        paper_r0
+            .iter()
+            .find(|q| q.m == p.m && q.l == p.l)
+            .map(|q| q.metrics)
+            .expect("every load has a paper R0 run")
+    };
+    let t_s_use = |p: &Point| {
+        let limit = reference(p).settling_time.map_or(12.0, |t| 1.3 * t);
+        p.metrics.settling_time.map_or(f64::INFINITY, |t| t / limit)
+    };
+    let fold = |f: &dyn Fn(&Point) -> f64| {
+        ps.iter()
+            .filter(|p| !p.metrics.diverged)
+            .map(|p| f(p))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    [
+        ps.iter().filter(|p| p.metrics.diverged).count() as f64,
+        fold(&|p| p.metrics.rest_rms),
+        fold(&|p| p.metrics.rest_pp),
+        fold(&|p| p.metrics.final_error),
+        fold(&t_s_use),
+        fold(&|p| p.metrics.theta_max_deg - reference(p).theta_max_deg),
+    ]
+}
+
+fn rigs(out: &mut String, points: &[Point]) {
+    let _ = writeln!(
+        out,
+        "## Harsher rigs and the tuner\n\n\
+         Four rigs from the tuner's specs (`studies/rigs/*.toml`), each with the paper's law, \
+         the shipped deployable set, Wu et al. and the set `scripts/tune.sh` wrote for it \
+         (`docs/deployment/tuned/<spec>.ssv`, with its report `<spec>.md`; the tuner measures \
+         through the FMUs, this study through the core runner: the same loops). A law that \
+         needs velocities gets the measured ones on R6, the backward differences elsewhere.\n\n\
+         | rig | spec | sensing | drive | step |\n|---|---|---|---|---|"
+    );
+    for (s, spec) in RIGS.iter().zip(super::RIG_SPECS) {
+        let (sensing, drive) = describe(s);
+        let _ = writeln!(
+            out,
+            "| {} | `studies/rigs/{spec}.toml` | {sensing} | {drive} | {} ms |",
+            s.name,
+            1e3 * s.h
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nThe targets over the 48 loads (worst; against the paper's law on R0 at the same \
+         load): no divergence; rest force ≤ 10 N RMS and ≤ 60 N peak-to-peak; final error \
+         ≤ 5 mm; t_s ≤ 1.3 × the paper's (≤ 12 s where the paper's never settles), shown as \
+         the share of that limit used; θ_max ≤ the paper's + 1°.\n\n\
+         | rig | controller | diverged | rest RMS | rest p-p | final error | t_s / limit | θ_max − paper's | all targets |\n\
+         |---|---|---|---|---|---|---|---|---|"
+    );
+    for (s, rig) in RIGS.iter().enumerate() {
+        for &candidate in &Candidate::ON_RIGS {
+            let index = SCENARIOS.len() + s;
+            let [diverged, rms, pp, error, t_s, theta] = rig_targets(points, index, candidate);
+            let cell = |v: f64, text: String| if v.is_finite() { text } else { "–".into() };
+            let met = diverged == 0.0
+                && rms <= 10.0
+                && pp <= 60.0
+                && error <= 5e-3
+                && t_s <= 1.0
+                && theta <= 1.0;
+            let _ = writeln!(
+                out,
+                "| {} | {} | {diverged} | {} | {} | {} | {} | {} | {} |",
+                rig.name,
+                candidate.name(),
+                cell(rms, format!("{rms:.1} N")),
+                cell(pp, format!("{pp:.1} N")),
+                cell(error, format!("{:.1} mm", 1e3 * error)),
+                cell(t_s, format!("{t_s:.3}")),
+                cell(theta, format!("{theta:+.2}°")),
+                yes(met)
+            );
+        }
+    }
+    out.push('\n');
+}
+
+fn lagging_drive(out: &mut String) {
+    let (deployed, kalman) = deployable();
+    let _ = writeln!(
+        out,
+        "## A drive that lags\n\n\
+         With a drive that reports its force, the estimate (8) pairs the measured \
+         acceleration with `F_applied`, and `F = F_applied + Λ(u − ẍ)` feeds the force back \
+         with unit gain: behind a first-order lag τ the force integrates `Λ/τ (u − ẍ)`, and \
+         its only restoring term runs through the cart (`ẍ ≈ F_a / M_act`): a pole at \
+         `−Λ / (M_act τ)`. Without a drive it is at the sampling rate; behind a slow one it \
+         falls among the sliding loop's gains (k = k_x = {} 1/s here) and the swing of a \
+         short rope (√(g/L) = 4.4 rad/s at 0.5 m), and the loop loses its margin. Left \
+         unwired (0), or with `force_source = none`, the estimate is `−Λ ẍ` alone: no such \
+         loop. The deployable set on the R2 sensors at 1 ms, 1 kg on a 0.5 m rope, \
+         |F| ≤ 150 N, the drive's lag and dead time and Λ varied; `Λ/(M τ)` with the cart's \
+         M = 24 kg:\n\n\
+         | τ | dead time | Λ | Λ/(M τ) | force reported (`applied`) | `force_source = none` |\n\
+         |---|---|---|---|---|---|",
+        deployed.k
+    );
+    for (tau, dead_time) in [
+        (0.005, 0.0),
+        (0.01, 0.0),
+        (0.02, 0.0),
+        (0.02, 0.002),
+        (0.04, 0.002),
+    ] {
+        for lambda in [5.0, 10.0, 20.0] {
+            let cells: Vec<String> = [true, false]
+                .into_iter()
+                .map(|wired| {
+                    let scenario = Scenario {
+                        name: "lag",
+                        drive: crate::rig::DriveParams {
+                            tau,
+                            dead_time,
+                            force_max: 150.0,
+                            rate_max: 0.0,
+                        },
+                        reports_force: wired,
+                        ..SCENARIOS[2]
+                    };
+                    let gains = TdeSmcParams { lambda, ..deployed };
+                    let m = run(&scenario, 1.0, 0.5, tde(gains, kalman));
+                    if m.diverged {
+                        "diverges".to_string()
+                    } else {
+                        format!(
+                            "rest {:.1} N RMS, final error {:.1} mm",
+                            m.rest_rms,
+                            1e3 * m.final_error
+                        )
+                    }
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "| {} ms | {} ms | {lambda} | {:.0} rad/s | {} | {} |",
+                1e3 * tau,
+                1e3 * dead_time,
+                lambda / (24.0 * tau),
+                cells[0],
+                cells[1]
+            );
+        }
+    }
+    let r4 = &super::TUNED[0].tde;
+    let _ = writeln!(
+        out,
+        "\nSo `F_applied` is the right force with a drive only while `Λ/(M_act τ)` stays well \
+         above the loop's own bandwidth. The tuner (`scripts/tune.sh`) measures both sources \
+         on the rig and keeps what holds: R4's set keeps `{:?}` with Λ = {}, k = k_x = {} and \
+         τ_N = {} s.\n",
+        r4.force_source, r4.lambda, r4.k, r4.tau_n
+    );
 }
 
 /// A TDE-SMC behind an estimator.
@@ -703,31 +908,31 @@ fn figures_section(out: &mut String, figures: &mut Vec<(String, String)>) {
         &SCENARIOS[0],
         8.0,
         1.2,
-        Candidate::Paper.controller().expect("paper"),
+        Candidate::Paper.controller(0).expect("paper"),
     );
     let (r1_paper, r1_paper_diverged) = simulate(
         &SCENARIOS[1],
         8.0,
         1.2,
-        Candidate::Paper.controller().expect("paper"),
+        Candidate::Paper.controller(0).expect("paper"),
     );
     let (r1_dep, _) = simulate(
         &SCENARIOS[1],
         8.0,
         1.2,
-        Candidate::Deployable.controller().expect("deployable"),
+        Candidate::Deployable.controller(0).expect("deployable"),
     );
     let (r2_dep, _) = simulate(
         &SCENARIOS[2],
         8.0,
         1.2,
-        Candidate::Deployable.controller().expect("deployable"),
+        Candidate::Deployable.controller(0).expect("deployable"),
     );
     let (r1_wu, _) = simulate(
         &SCENARIOS[1],
         8.0,
         1.2,
-        Candidate::Wu.controller().expect("wu"),
+        Candidate::Wu.controller(0).expect("wu"),
     );
     figures.push((
         "position.svg".into(),
@@ -815,7 +1020,7 @@ pub(super) fn csv_row(p: &Point) -> String {
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:?}"));
     format!(
         "{},{},{},{},{},{},{:?},{},{:?},{:?},{:?}",
-        SCENARIOS[p.scenario].name,
+        super::scenario(p.scenario).name,
         p.candidate.name(),
         p.m,
         p.l,
