@@ -347,7 +347,11 @@ def arrow_table(records):
     """`records` as an Arrow table, every key of any record a column (null where a record
     lacks it), the metric columns always of their own types."""
     columns = list(dict.fromkeys(k for r in records for k in r))
-    table = pa.Table.from_pylist([{k: r.get(k) for k in columns} for r in records])
+    # A choice given by code at one point and by name at another: the column as text.
+    mixed = {k for k in columns if len({type(r[k]) is str for r in records
+                                         if r.get(k) is not None}) > 1}
+    table = pa.Table.from_pylist([{k: text(r[k]) if k in mixed and r.get(k) is not None
+                                   else r.get(k) for k in columns} for r in records])
     types = {"t_s": pa.float64(), "M_p": pa.float64(), "theta_max_deg": pa.float64(),
              "E_ss": pa.float64(), "F_rest_rms": pa.float64(), "F_rest_pp": pa.float64(),
              "diverged": pa.bool_(), "error": pa.string(), "point": pa.string()}

@@ -129,3 +129,56 @@ def test_a_rig_no_set_holds_on_gets_no_set(tmp_path):
     report = (out / "report.md").read_text()
     assert "no set of the search meets every target" in report
     assert "CLOSEST ONLY" in (out / "closest.ssv").read_text()
+
+
+def test_the_rigs_sweep_runs_the_rigs_specs_and_their_tuned_sets():
+    # studies/rigs.toml (docs/robustness/rigs.md) bundles each rig's plant values, as the
+    # tuner sets them from its spec, with the deployable set and the tuner's committed set.
+    import tomllib
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import tune
+    sweep = tomllib.loads((ROOT / "studies" / "rigs.toml").read_text())
+    setups = sweep["variants"]["setup"]
+    typed = {"Boolean": lambda v: v in (True, "true"), "Integer": int}
+    for rig, spec in [("R4", "slow-drive"), ("R5", "cheap-sensors"), ("R6", "tachometer"),
+                      ("R7", "harsh")]:
+        s = tune.load_spec(ROOT / "studies" / "rigs" / f"{spec}.toml")
+        plant = tune.rig(s) | {"step": s["loop"]["step"]}
+        tuned = {f"controller.{p.name}": typed.get(p.type, float)(p.value)
+                 for p in read_ssv(str(ROOT / "docs" / "deployment" / "tuned" / f"{spec}.ssv")).parameters}
+        assert setups[f"{rig}-tuned"] == plant | tuned, rig
+        deployable = {k: v for k, v in setups[f"{rig}-deployable"].items() if k.startswith("controller.")}
+        assert setups[f"{rig}-deployable"] == plant | deployable, rig
+    shipped = {f"controller.{p.name}": typed.get(p.type, float)(p.value)
+               for p in read_ssv(str(ROOT / "modelDescription" / "deployable.ssv")).parameters}
+    assert deployable == shipped
+
+
+def test_the_rigs_through_the_fmus_equal_the_deployment_map(tmp_path):
+    # The sweep of studies/rigs.toml at the nominal load: every rig with the deployable and
+    # the tuned set, through the FMUs on Dask, equals docs/deployment/map.csv (the core
+    # runner) bit for bit, velocity sensors, dead time and the unwired F_applied included.
+    import csv
+    import re
+    text = (ROOT / "studies" / "rigs.toml").read_text()
+    for key, value in [('name', '"rigs-nominal"'), ('"plant.m"', "[8]"), ('"plant.L"', "[1.2]"),
+                       ("chunk", "2")]:
+        text, n = re.subn(rf"^{re.escape(key)} = .*$", f"{key} = {value}", text, flags=re.M)
+        assert n == 1, key
+    spec = tmp_path / "rigs.toml"
+    spec.write_text(text)
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), str(spec), "--out",
+                    str(tmp_path / "out"), "--batch", str(BATCH), "--fmus", str(FMU_DIR),
+                    "--workers", "2"], check=True, capture_output=True, cwd=ROOT)
+    rows = pq.read_table(tmp_path / "out" / "rigs-nominal" / "results.parquet").to_pylist()
+    reference = {(r["scenario"], r["controller"]): r
+                 for r in csv.DictReader((ROOT / "docs" / "deployment" / "map.csv").open())
+                 if float(r["m"]) == 8 and float(r["L"]) == 1.2}
+    for r in rows:
+        rig, law = r["setup"].split("-")
+        e = reference[(rig, law)]
+        assert not r["diverged"] and e["diverged"] == "false", r["setup"]
+        for ours, theirs in [("theta_max_deg", "theta_max_deg"), ("E_ss", "final_error"),
+                             ("F_rest_rms", "rest_rms"), ("F_rest_pp", "rest_pp")]:
+            assert r[ours] == float(e[theirs]), (r["setup"], ours)
+    assert len(rows) == 8
