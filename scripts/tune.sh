@@ -14,13 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 1 ] || { echo "usage: scripts/tune.sh SPEC.toml --out DIR [--scheduler ADDRESS] [--workers N]" >&2; exit 2; }
 
-if ! dpkg -s libclang-dev >/dev/null 2>&1; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libclang-dev
-fi
-PY=$(scripts/python-env.sh sweep)
-scripts/package.sh >&2
-cargo build --quiet --release -p crane-fmu-tests --bin crane-batch
+PY=$(scripts/sweep-env.sh)
 cargo build --quiet --release -p fmu-controller --features pack --bin pack_controller
 PYTHONPATH=scripts exec "$PY" scripts/tune.py "$@" --batch target/release/crane-batch \
   --fmus target/fmu --pack target/release/pack_controller

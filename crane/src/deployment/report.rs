@@ -95,15 +95,18 @@ fn yes(ok: bool) -> &'static str {
     if ok { "met" } else { "**not met**" }
 }
 
+/// The paper's law on R0 at the load of `p`: what the targets compare with.
+fn paper_r0(points: &[Point], p: &Point) -> RunMetrics {
+    points
+        .iter()
+        .find(|q| q.scenario == 0 && q.candidate == Candidate::Paper && q.m == p.m && q.l == p.l)
+        .map(|q| q.metrics)
+        .expect("every load has a paper R0 run")
+}
+
 fn targets(out: &mut String, points: &[Point]) {
-    let paper_r0 = of(points, 0, Candidate::Paper);
-    let reference = |p: &Point| {
-        paper_r0
-            .iter()
-            .find(|q| q.m == p.m && q.l == p.l)
-            .map(|q| q.metrics)
-            .expect("every load has a paper R0 run")
-    };
+    let paper_r0_runs = of(points, 0, Candidate::Paper);
+    let reference = |p: &Point| paper_r0(points, p);
     let _ = writeln!(
         out,
         "## Targets of the deployable set\n\n\
@@ -155,7 +158,7 @@ fn targets(out: &mut String, points: &[Point]) {
                 .fold(f64::NEG_INFINITY, f64::max)
         })
         .collect();
-    let unsettled_paper = paper_r0
+    let unsettled_paper = paper_r0_runs
         .iter()
         .filter(|p| p.metrics.settling_time.is_none())
         .count();
@@ -316,15 +319,8 @@ fn describe(s: &Scenario) -> (String, String) {
 /// (diverged, rest RMS, rest p-p, final error, t_s over its limit, θ_max excess), the
 /// worst over the loads.
 fn rig_targets(points: &[Point], s: usize, candidate: Candidate) -> [f64; 6] {
-    let paper_r0 = of(points, 0, Candidate::Paper);
     let ps = of(points, s, candidate);
-    let reference = |p: &Point| {
-        paper_r0
-            .iter()
-            .find(|q| q.m == p.m && q.l == p.l)
-            .map(|q| q.metrics)
-            .expect("every load has a paper R0 run")
-    };
+    let reference = |p: &Point| paper_r0(points, p);
     let t_s_use = |p: &Point| {
         let limit = reference(p).settling_time.map_or(12.0, |t| 1.3 * t);
         p.metrics.settling_time.map_or(f64::INFINITY, |t| t / limit)
