@@ -1114,6 +1114,27 @@ mod tests {
             assert!((a.f_applied - b.f_applied).abs() < 1e-12, "step {k}");
             assert!((a.state.x - b.state.x).abs() < 1e-12, "step {k}");
         }
+        // One sub-step per step and a dead time of whole steps: every sub-step takes one
+        // piece of one command, and the plant is the delayed one to the bit.
+        let whole = |dead_time: f64| {
+            Plant::new(PlantConfig {
+                drive: DriveParams {
+                    dead_time,
+                    ..DriveParams::IDEAL
+                },
+                h_max: 1e-3,
+                ..PlantConfig::default()
+            })
+            .unwrap()
+        };
+        let (mut plant, mut ideal) = (whole(2e-3), whole(0.0));
+        for k in 0..300 {
+            plant.step(command(k), 1e-3).unwrap();
+            ideal
+                .step(if k >= 2 { command(k - 2) } else { 0.0 }, 1e-3)
+                .unwrap();
+            assert_eq!(plant.outputs(), ideal.outputs(), "step {k}");
+        }
         // A quarter step: F_applied is a quarter of the last command and three of this.
         let mut plant = delayed(0.25e-3);
         for k in 0..50 {
