@@ -1168,6 +1168,21 @@ mod tests {
             assert!(back.restore(&mut w.iter()).is_err(), "word {at} = {bad}");
             assert_eq!(back, before);
         }
+        // A step whose delayed command blows the state up: refused, the line as it was.
+        let mut blow = Plant::new(PlantConfig {
+            drive: DriveParams {
+                dead_time: 1e-3,
+                ..DriveParams::IDEAL
+            },
+            disturbance: DisturbanceModel::Paper,
+            h_max: 1e-3,
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        blow.step(1e200, 1e-3).unwrap();
+        let before = blow.clone();
+        assert!(matches!(blow.step(0.0, 1e-3), Err(Error::Diverged { .. })));
+        assert_eq!(blow, before);
         // More steps in flight than the line holds: refused by name, nothing changed.
         let mut long = delayed(1.0);
         for _ in 0..DeadTime::CAPACITY - 1 {

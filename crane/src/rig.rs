@@ -366,7 +366,7 @@ impl Drive {
 /// drive takes from the front what the step's length delivers, so the commands in flight
 /// always span `T_d`. A fixed ring of [`DeadTime::CAPACITY`] commands, allocated once:
 /// a step shorter than `T_d / (CAPACITY − 1)` is refused.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct DeadTime {
     /// `(command [N], held for [s])`, a ring from `head`, `len` of them live.
     ring: Box<[(f64, f64)]>,
@@ -462,6 +462,14 @@ impl DeadTime {
     /// The live commands, oldest first.
     fn live(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         (0..self.len).map(|i| self.ring[(self.head + i) % Self::CAPACITY])
+    }
+}
+
+/// Two lines are equal when they hold the same commands in flight (what a free slot of
+/// the ring still holds does not count).
+impl PartialEq for DeadTime {
+    fn eq(&self, other: &Self) -> bool {
+        self.len == other.len && self.used == other.used && self.live().eq(other.live())
     }
 }
 
