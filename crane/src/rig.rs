@@ -662,6 +662,55 @@ mod tests {
     }
 
     #[test]
+    fn a_dead_time_line_delivers_in_order_and_its_last_command_covers_a_shortfall() {
+        let mut line = DeadTime::new(1e-3);
+        line.push(5.0, 1e-3).unwrap();
+        let mut pieces = Vec::new();
+        // Half of the 0 N held before t = 0, then the rest of it and a quarter of 5 N.
+        line.deliver(0.5e-3, |f, d| pieces.push((f, d)));
+        line.deliver(0.75e-3, |f, d| pieces.push((f, d)));
+        // More than is in flight (a rounding shortfall): the last command covers it.
+        line.deliver(1.25e-3, |f, d| pieces.push((f, d)));
+        let want = [
+            (0.0, 0.5e-3),
+            (0.0, 0.5e-3),
+            (5.0, 0.25e-3),
+            (5.0, 0.75e-3),
+            (5.0, 0.5e-3),
+        ];
+        assert_eq!(pieces.len(), want.len(), "{pieces:?}");
+        for ((f, d), (wf, wd)) in pieces.iter().zip(want) {
+            assert!(*f == wf && (d - wd).abs() < 1e-18, "{pieces:?}");
+        }
+        assert_eq!(line.len, 0);
+        // Saved and restored: the same commands in flight.
+        let mut line = DeadTime::new(2e-3);
+        line.push(3.0, 1e-3).unwrap();
+        line.deliver(0.5e-3, |_, _| ());
+        let mut words = Vec::new();
+        line.save(&mut words);
+        assert_eq!(words, [2.0, 0.5e-3, 0.0, 2e-3, 3.0, 1e-3]);
+        let mut back = DeadTime::new(1.0);
+        back.restore(&mut words.iter()).unwrap();
+        assert_eq!(back, line);
+        // A command delivered to its end leaves the line at once (binary-exact times).
+        let mut line = DeadTime::new(0.25);
+        line.push(3.0, 0.125).unwrap();
+        line.deliver(0.0625, |_, _| ());
+        line.deliver(0.1875, |_, _| ());
+        let mut words = Vec::new();
+        line.save(&mut words);
+        assert_eq!(words, [1.0, 0.0, 3.0, 0.125]);
+        // A command held for no time (a restored line may have one) gives no piece.
+        let mut line = DeadTime::new(1.0);
+        line.restore(&mut [2.0, 0.0, 7.0, 0.0, 5.0, 1.0].iter())
+            .unwrap();
+        let mut pieces = Vec::new();
+        line.deliver(0.5, |f, d| pieces.push((f, d)));
+        assert_eq!(pieces, [(5.0, 0.5)]);
+    }
+
+    #[test]
     fn the_drive_lags_saturates_and_slews() {
         // Lag: after one time constant 1 − 1/e of a step, its mean over that time 1/e.
         let mut d = Drive::new(DriveParams {
