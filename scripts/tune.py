@@ -407,13 +407,13 @@ def tune(a):
     stale.unlink(missing_ok=True)
     write_ssv(a, target, "tuned", description, sets[chosen])
     (out / "report.md").write_text(report(a, spec, sets, scored, ranked, tried, chosen,
-                                          confirmed, masses, lengths, rows, refs))
+                                          confirmed, masses, lengths, rows))
     print(f"wrote {target} and {out / 'report.md'}", file=sys.stderr)
     return 0 if confirmed else 3
 
 
 def report(a, spec, sets, scored, ranked, tried, chosen, confirmed, masses, lengths,
-           rows, refs):
+           rows):
     n_meet = sum(1 for n in scored if scored[n][0] == 0)
     lines = [f"# Tuned controller for `{Path(a.spec).name}`", ""]
     lines += ["Written by `scripts/tune.sh`; every number below is measured through the two "

@@ -139,8 +139,8 @@ impl SensorParams {
         Ok(())
     }
 
-    /// Every resolution and noise, under its FMU name.
-    fn channels(&self) -> [(&'static str, f64); 8] {
+    /// Every resolution and noise, under its FMU name (all 0: exact sensors).
+    pub fn channels(&self) -> [(&'static str, f64); 8] {
         [
             ("x_resolution", self.x_resolution),
             ("theta_resolution", self.theta_resolution),
@@ -275,12 +275,22 @@ impl DriveParams {
     /// The longest dead time [s].
     pub const MAX_DEAD_TIME: f64 = 1.0;
 
+    /// Every field under its FMU name (all 0: no drive).
+    pub fn fields(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tau_drive", self.tau),
+            ("F_drive_max", self.force_max),
+            ("dF_drive_max", self.rate_max),
+            ("dead_time", self.dead_time),
+        ]
+    }
+
     /// Checks every field `≥ 0` and finite, and `T_d ≤` [`DriveParams::MAX_DEAD_TIME`].
     pub fn validate(&self) -> Result<(), Error> {
-        non_negative("tau_drive", self.tau)?;
-        non_negative("F_drive_max", self.force_max)?;
-        non_negative("dF_drive_max", self.rate_max)?;
-        if non_negative("dead_time", self.dead_time)? > Self::MAX_DEAD_TIME {
+        for (name, value) in self.fields() {
+            non_negative(name, value)?;
+        }
+        if self.dead_time > Self::MAX_DEAD_TIME {
             return Err(Error::Parameter {
                 name: "dead_time",
                 value: self.dead_time,

@@ -495,21 +495,9 @@ impl Model for PlantFmu {
 
     fn initialize_model_exchange(&mut self, start_time: f64) -> Result<(), String> {
         let (s, d) = (&self.config.sensors, &self.config.drive);
-        let rig = [
-            ("x_resolution", s.x_resolution),
-            ("theta_resolution", s.theta_resolution),
-            ("x_noise", s.x_noise),
-            ("theta_noise", s.theta_noise),
-            ("v_resolution", s.v_resolution),
-            ("v_noise", s.v_noise),
-            ("omega_resolution", s.omega_resolution),
-            ("omega_noise", s.omega_noise),
-            ("tau_drive", d.tau),
-            ("F_drive_max", d.force_max),
-            ("dF_drive_max", d.rate_max),
-            ("dead_time", d.dead_time),
-        ];
-        if let Some((name, value)) = rig.iter().find(|(_, v)| *v != 0.0) {
+        let (sensors, drive) = (s.channels(), d.fields());
+        let mut rig = sensors.iter().chain(&drive);
+        if let Some((name, value)) = rig.find(|(_, v)| *v != 0.0) {
             return Err(format!(
                 "{name} = {value}: the rig's sensors and drive act per communication step, \
                  which Model Exchange has not; allowed under Model Exchange: 0"
