@@ -580,6 +580,29 @@ mod tests {
     use crane::plant::State;
 
     #[test]
+    fn model_exchange_refuses_each_rig_parameter_by_its_variable_name() {
+        use fmi_export::Model;
+        let fresh = PlantFmu::default();
+        let sensors = fresh.config.sensors.channels().map(|(n, _)| n);
+        let drive = fresh.config.drive.fields().map(|(n, _)| n);
+        let names = sensors.iter().chain(&drive);
+        let mut refused = 0;
+        for name in names {
+            let mut fmu = PlantFmu::default();
+            let v = PlantFmu::variables()
+                .iter()
+                .find(|v| v.name == *name)
+                .unwrap();
+            (v.set.unwrap())(&mut fmu, Value::Real(1e-3));
+            let e = fmu.initialize_model_exchange(0.0).unwrap_err();
+            assert!(e.starts_with(&format!("{name} = 0.001: ")), "{e}");
+            refused += 1;
+        }
+        assert_eq!(refused, 12);
+        assert!(PlantFmu::default().initialize_model_exchange(0.0).is_ok());
+    }
+
+    #[test]
     fn before_initialisation_the_outputs_are_the_initial_state_with_every_disturbance() {
         let mut fmu = PlantFmu::default();
         fmu.config.disturbance = DisturbanceModel::Paper;
