@@ -76,7 +76,7 @@ mutant crane/src/control/lei.rs "alpha2 * l * y.omega * cos)" "alpha2 * l * y.om
 mutant crane/src/control/tde_smc.rs "ForceSource::Applied => y.f_applied," \
   "ForceSource::Applied => mem.force," -- "$crane_lib"
 # The trapezoid of every law's integrals, made a rectangle.
-mutant crane/src/control/mod.rs "self.value + 0.5 * dt * (self.last + y)" "self.value + dt * y" \
+mutant crane/src/control/sampling.rs "self.value + 0.5 * dt * (self.last + y)" "self.value + dt * y" \
   -- "$crane_lib"
 # An entry of the standard's state table.
 mutant fmi-export/src/instance.rs "Call::GetStatus => matches!(state, StepComplete | Terminated)," \

@@ -6,7 +6,7 @@
 # carry Model Exchange beside Co-Simulation)
 # (modelDescription.xml, model.png, binaries/linux64/<id>.so, documentation/index.html with
 # the model's equations, the closed loop, the variables and the reproduction, generated
-# from the same tables; modelDescription/src/page.rs), and the
+# from the same tables; modelDescription/src/page/), and the
 # closed loop target/fmu/crane.ssp (with the variant Deployable.ssd). Packing twice gives byte-identical files. Also packs
 # the test-only target/fmu-test/fmu_panic.fmu (panics on demand; never shipped).
 #

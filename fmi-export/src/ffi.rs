@@ -40,14 +40,25 @@ pub const ERROR: Status = 3;
 /// `…Fatal`.
 pub const FATAL: Status = 4;
 
-/// The host's logger, as each standard hands it over.
-#[derive(Clone, Copy, Debug)]
-pub enum Logger {
-    /// `fmi2CallbackLogger` (printf-style) with its `componentEnvironment`.
-    Fmi2(crate::fmi2::Fmi2CallbackLogger, *mut c_void),
-    /// `fmi3LogMessageCallback` (may be NULL: no logging) with its
-    /// `instanceEnvironment`.
-    Fmi3(Option<crate::fmi3::Fmi3LogMessageCallback>, *mut c_void),
+/// The host's logger, wrapped by the module of the standard that handed it over
+/// ([`crate::fmi2`], [`crate::fmi3`]): called with the instance name, the status, the
+/// category and the message. This layer knows no standard's callback type.
+pub struct Logger(Box<Emit>);
+
+/// What a [`Logger`] calls: `(instance name, status, category, message)`.
+pub type Emit = dyn Fn(&CStr, Status, &CStr, &CStr);
+
+impl Logger {
+    /// A logger that hands each message to `emit`.
+    pub fn new(emit: impl Fn(&CStr, Status, &CStr, &CStr) + 'static) -> Self {
+        Self(Box::new(emit))
+    }
+}
+
+impl std::fmt::Debug for Logger {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Logger")
+    }
 }
 
 /// Marks a live instance of this layer; cleared on free.
@@ -145,27 +156,7 @@ impl<M> Component<M> {
     fn emit(&self, status: Status, category: usize, message: &str) {
         let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
         let category = CString::new(crate::LOG_CATEGORIES[category].0).unwrap_or_default();
-        match self.logger {
-            // SAFETY: the logger was checked non-null at instantiation and the host keeps
-            // it valid for the instance's life (FMI 2.0 §2.1.5); every pointer passed is
-            // a NUL-terminated string alive for the call, and "%s" consumes exactly one.
-            Logger::Fmi2(logger, environment) => unsafe {
-                logger(
-                    environment,
-                    self.name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    c"%s".as_ptr(),
-                    message.as_ptr(),
-                );
-            },
-            // SAFETY: as above (FMI 3.0 §2.3.1: the callback lives as long as the
-            // instance); the message is not a format.
-            Logger::Fmi3(Some(logger), environment) => unsafe {
-                logger(environment, status, category.as_ptr(), message.as_ptr());
-            },
-            Logger::Fmi3(None, _) => {}
-        }
+        (self.logger.0)(&self.name, status, &category, &message);
     }
 }
 

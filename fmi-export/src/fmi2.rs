@@ -143,11 +143,31 @@ pub unsafe fn instantiate<M: Model>(
             name: instance_name,
             token: fmu_guid,
             token_name: "fmuGUID",
-            logger: Logger::Fmi2(logger, functions.component_environment),
+            logger: logger_of(logger, functions.component_environment),
             logging_on: logging_on != 0,
             refusal: None,
         })
     }
+}
+
+/// The host's `fmi2CallbackLogger` with its `componentEnvironment`, as the shared layer
+/// calls it.
+fn logger_of(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment) -> Logger {
+    Logger::new(move |name, status, category, message| {
+        // SAFETY: the logger was checked non-null at instantiation and the host keeps it
+        // valid for the instance's life (FMI 2.0 §2.1.5); every pointer passed is a
+        // NUL-terminated string alive for the call, and "%s" consumes exactly one.
+        unsafe {
+            logger(
+                environment,
+                name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    })
 }
 
 /// `fmi2SetupExperiment`'s arguments as an [`Experiment`].

@@ -83,11 +83,24 @@ pub unsafe fn instantiate<M: Model>(
             name: args.name,
             token: args.token,
             token_name: "instantiationToken",
-            logger: Logger::Fmi3(args.log, args.environment),
+            logger: logger_of(args.log, args.environment),
             logging_on: args.logging_on,
             refusal,
         })
     }
+}
+
+/// The host's `fmi3LogMessageCallback` (NULL: no logging) with its
+/// `instanceEnvironment`, as the shared layer calls it.
+fn logger_of(log: Option<Fmi3LogMessageCallback>, environment: Fmi3InstanceEnvironment) -> Logger {
+    Logger::new(move |_name, status, category, message| {
+        if let Some(log) = log {
+            // SAFETY: the host keeps the callback valid as long as the instance (FMI 3.0
+            // §2.3.1); every pointer passed is a NUL-terminated string alive for the
+            // call, and the message is not a format.
+            unsafe { log(environment, status, category.as_ptr(), message.as_ptr()) };
+        }
+    })
 }
 
 /// What `fmi3InstantiateCoSimulation`'s own arguments ask that this FMU cannot do.

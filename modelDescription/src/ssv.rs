@@ -8,7 +8,8 @@
 //! Reals carry their unit (declared in the set's `<ssv:Units>`), choices their integer
 //! code; each parameter's description names the code's meaning.
 
-use super::{Xml, real, unit_of, units_of};
+use crate::variable::{Unit, real, unit_of, units_of};
+use crate::xml::Xml;
 use fmi_export::Model;
 /// A parameter's value, as the FMI calls carry it.
 pub use fmi_export::table::Value;
@@ -68,7 +69,7 @@ fn write<M>(
     name: &str,
     description: &str,
     changed: &[(&Variable<M>, Value)],
-    units: &[&super::Unit],
+    units: &[&Unit],
 ) -> std::io::Result<String> {
     let mut x = Xml {
         w: Writer::new_with_indent(Vec::new(), b' ', 2),

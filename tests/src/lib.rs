@@ -36,14 +36,14 @@ pub fn import(id: &str) -> Fmi2Import {
 }
 
 /// Panics with "run scripts/package.sh" unless `fmu` (model `id`) was packed from the
-/// sources now in this workspace (`model_description::sources`).
+/// sources now in this workspace (`model_description::pack::sources`).
 pub fn assert_current(fmu: &std::path::Path, id: &str) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let crate_dir = match id {
         "fmu_panic" => root.join("tests/fmu-panic"),
         _ => root.join(id.replace('_', "-")),
     };
-    if let Err(e) = model_description::sources::check_current(fmu, &crate_dir) {
+    if let Err(e) = model_description::pack::sources::check_current(fmu, &crate_dir) {
         panic!("{e}");
     }
 }

@@ -3,7 +3,7 @@
 //! reads a wheel — the `DT_NEEDED` libraries and the symbol versions of
 //! `SHT_GNU_VERNEED` — they need only the C runtime and no `GLIBC_` version above 2.17.
 
-use model_description::elf::{GLIBC_FLOOR, SYSTEM_LIBRARIES, needs};
+use model_description::binary::elf::{GLIBC_FLOOR, SYSTEM_LIBRARIES, needs};
 use model_description::read_entry;
 
 #[test]

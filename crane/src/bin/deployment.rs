@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 fn main() {
-    let (text, files) = crane::deployment::report();
+    let (text, files) = crane::deployment::report::report();
     let docs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs");
     let mut all = vec![(docs.join("deployment.md"), text)];
     all.extend(

@@ -27,7 +27,7 @@
 //! Both are deterministic, allocate nothing, and are part of the controller's saved
 //! state. Which one and why: `docs/deployment.md` measures both on the rig.
 
-use super::{Clock, Measurement, sgn};
+use super::sampling::{Clock, Measurement, sgn};
 use crate::error::{Error, finite_input, positive};
 use crate::persist::{Persist, take};
 use std::array::from_fn;

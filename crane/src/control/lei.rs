@@ -17,7 +17,7 @@
 //! closest over the four cases (`docs/reproduction.md`, section F; `docs/baselines.md`).
 //! `∫ sgn(s)` is integrated by the trapezoidal rule over the samples.
 
-use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
+use super::sampling::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
 use crate::error::{Error, finite_parameter, non_negative, positive};
 use crate::persist::Persist;
 use crate::plant::CraneParams;

@@ -51,7 +51,7 @@
 //! controller does not know `M_act`, so it cannot refuse a `Λ` that violates it; the
 //! tests show that such a `Λ` makes the loop diverge.
 
-use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
+use super::sampling::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force, sgn};
 use crate::error::{Error, finite_input, non_negative, positive};
 use crate::persist::{Persist, take};
 use crate::trajectory::{Trajectory, TrajectoryParams};

@@ -21,7 +21,7 @@
 //! and, having no integral action on `x`, stops short of the target under Coulomb
 //! friction. `∫ sinθ` is integrated by the trapezoidal rule over the samples.
 
-use super::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force};
+use super::sampling::{Clock, ControlOutput, Controller, Integral, Measurement, finite_force};
 use crate::error::{Error, finite_parameter, positive};
 use crate::persist::Persist;
 use crate::plant::CraneParams;

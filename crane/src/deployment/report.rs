@@ -1037,3 +1037,39 @@ fn map_csv(points: &[Point]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::deployment::{Candidate, LENGTHS, MASSES, RIGS, SCENARIO_COUNT, SCENARIOS, point};
+
+    /// Where the study is committed.
+    fn committed_map() -> String {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/deployment/map.csv");
+        std::fs::read_to_string(path).expect("docs/deployment/map.csv")
+    }
+
+    #[test]
+    fn the_committed_map_holds_what_the_study_measures_now() {
+        // The whole study takes a minute in release; a sample of its points, recomputed
+        // here, must be in the committed CSV to the last digit (else: run the study).
+        let committed = committed_map();
+        let lines: Vec<&str> = committed.lines().collect();
+        assert_eq!(
+            lines.len(),
+            1 + (SCENARIOS.len() * 3 + RIGS.len() * 4) * MASSES.len() * LENGTHS.len()
+        );
+        for scenario in 0..SCENARIO_COUNT {
+            for &candidate in Candidate::of(scenario) {
+                for (m, l) in [(8.0, 1.2), (1.0, 3.0)] {
+                    let row = csv_row(&point(scenario, candidate, m, l));
+                    assert!(
+                        lines.contains(&row.as_str()),
+                        "docs/deployment/map.csv is stale (run `cargo run --release -p crane \
+                         --bin deployment`): {row}"
+                    );
+                }
+            }
+        }
+    }
+}

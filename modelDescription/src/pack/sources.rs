@@ -83,7 +83,7 @@ pub fn digest(model_dir: &Path) -> Result<String, String> {
 /// Checks that the `.fmu` at `fmu` was packed from the sources now at `model_dir`.
 pub fn check_current(fmu: &Path, model_dir: &Path) -> Result<(), String> {
     let model_dir = &canonical(model_dir)?;
-    let stored = crate::read_entry(fmu, ENTRY)?;
+    let stored = super::archive::read_entry(fmu, ENTRY)?;
     let now = digest(model_dir)?;
     if stored == now.as_bytes() {
         Ok(())

@@ -3,7 +3,7 @@
 //! Plain SVG 1.1 with no script, font files or external references, so a page renders
 //! offline in any browser and packs byte-reproducibly (coordinates rounded to 0.1 px).
 
-use crate::page::escape;
+use super::html::escape;
 use std::fmt::Write;
 
 /// One curve of a panel: samples `(t, y)`.
@@ -335,7 +335,7 @@ mod tests {
 
     #[test]
     fn the_diagram_names_every_connection_of_the_paper_loop() {
-        let ssd = include_str!("../SystemStructure.ssd");
+        let ssd = include_str!("../../SystemStructure.ssd");
         let c = connections(ssd).unwrap();
         assert_eq!(c.len(), 6);
         let svg = block_diagram(

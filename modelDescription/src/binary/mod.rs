@@ -11,7 +11,8 @@
 //!
 //! A wrong binary is refused with its platform and the reason.
 
-use crate::elf;
+pub mod elf;
+
 use fmi_export::instance::Standard;
 use object::{Architecture, BinaryFormat, Object};
 use std::collections::BTreeSet;
@@ -113,8 +114,8 @@ impl Platform {
 /// `fmi2FunctionTypes.h` and `fmi3…TYPE` of `fmi3FunctionTypes.h`, without `TYPE`.
 pub fn standard_functions() -> BTreeSet<String> {
     let headers = [
-        include_str!("../headers/fmi2FunctionTypes.h"),
-        include_str!("../headers/fmi3FunctionTypes.h"),
+        include_str!("../../headers/fmi2FunctionTypes.h"),
+        include_str!("../../headers/fmi3FunctionTypes.h"),
     ];
     headers
         .iter()

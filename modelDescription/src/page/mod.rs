@@ -1,7 +1,7 @@
 //! `documentation/index.html` and `model.png` of an FMU (FMI 2.0.5 §2.3), generated at
 //! packing time from the same variable table as the XML, the model crate's `doc/`
-//! (`model.html`: what the model is and its equations in MathML; `icon.svg`: the
-//! icon, rasterised by [`crate::picture`]), the closed loop's system structure
+//! (`model.html`: what the model is and its equations in MathML; `icon.png`: the icon,
+//! [`icon`]), the closed loop's system structure
 //! (`SystemStructure.ssd`, `Deployable.ssd`: the block diagrams) and the reference
 //! runner of `crane` (the reproduction table and figure, computed here, not typed in).
 //!
@@ -9,14 +9,19 @@
 //! as a `data:` URI; no script, no external reference. Packing it is byte-reproducible:
 //! nothing in it depends on the clock or the host.
 
-use crate::plot::{self, Panel, Series};
+pub mod html;
+pub mod icon;
+pub mod plot;
+
 use crate::ssv::{changed, describe};
-use crate::{start, unit_of};
+use crate::variable::{start, unit_of};
 use crane::paper::{Case, Method};
 use crane::reproduction::is_gap;
 use crane::runner::Coupling;
 use fmi_export::Model;
 use fmi_export::table::{Causality, Type, Value, Variable};
+use html::{base64, escape};
+use plot::{Panel, Series};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -33,36 +38,6 @@ pub struct Documentation {
 const CITATION: &str = "Lin and Wu, “Robust Trajectory Tracking Control of Underactuated \
      Overhead Cranes via Time Delay Estimation and the Sliding Mode Technique”, \
      Electronics 15(7), 1407 (2026), https://doi.org/10.3390/electronics15071407";
-
-/// `<`, `>`, `&`, `"` as entities.
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// Standard base64 (RFC 4648, with padding), for `data:` URIs.
-pub fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            *chunk.get(1).unwrap_or(&0),
-            *chunk.get(2).unwrap_or(&0),
-        ];
-        let n = u32::from(b[0]) << 16 | u32::from(b[1]) << 8 | u32::from(b[2]);
-        for i in 0..4 {
-            if i <= chunk.len() {
-                out.push(ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
 
 const STYLE: &str = "body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;max-width:62rem;\
 margin:0 auto;padding:1rem 1.5rem 3rem;color:#1d2733;line-height:1.45}\
@@ -85,9 +60,7 @@ pub fn documentation<M: Model>(model_dir: &Path) -> Result<Documentation, String
         std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     };
     let model = read("model.html")?;
-    let icon = crate::picture::Picture::parse(&read("icon.svg")?)
-        .map_err(|e| format!("{}/doc/icon.svg: {e}", model_dir.display()))?
-        .png();
+    let icon = icon::read(&model_dir.join("doc"))?;
     let info = M::INFO;
     let guid = fmi_export::guid::<M>();
     let mut h = String::new();
@@ -234,9 +207,9 @@ fn closed_loop(id: &str) -> Result<String, String> {
          as below (the SSP <code>crane.ssp</code> ships both wirings; this FMU is drawn bold). Every \
          arrow is one variable, copied from an output to an input at each communication point.</p>\n",
     );
-    let paper = plot::connections(include_str!("../SystemStructure.ssd"))
+    let paper = plot::connections(include_str!("../../SystemStructure.ssd"))
         .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
-    let deployable = plot::connections(include_str!("../Deployable.ssd"))
+    let deployable = plot::connections(include_str!("../../Deployable.ssd"))
         .map_err(|e| format!("Deployable.ssd: {e}"))?;
     let roles = ("TDE-SMC | Wu | Lei", "cart + payload, RK4");
     s.push_str(&plot::block_diagram(
