@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{8487eebd-0299-17e3-ab58-62ccb2431a30}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{4714c2dd-fe3f-2357-8bb4-cefaa5b665be}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -80,8 +80,8 @@
     <ScalarVariable name="law" valueReference="0" description="Control law: 1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)" causality="parameter" variability="fixed" initial="exact">
       <Integer declaredType="Law" min="1" max="3" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.001" max="1000000.0" start="35.0"/>
+    <ScalarVariable name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act (Lemma 1; the declared max is twice the plant&apos;s largest cart mass M)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" max="2000000.0" start="35.0"/>
     </ScalarVariable>
     <ScalarVariable name="k_x" valueReference="2" description="Sliding-surface gain k_x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="1e-6" max="1000000.0" start="10.0"/>
@@ -101,8 +101,8 @@
     <ScalarVariable name="k_a" valueReference="7" description="Trajectory acceleration coefficient k_a" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="1e-6" max="1000.0" start="0.8"/>
     </ScalarVariable>
-    <ScalarVariable name="epsilon" valueReference="8" description="Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1000.0" max="1000.0" start="0.1"/>
+    <ScalarVariable name="epsilon" valueReference="8" description="Trajectory start shift epsilon &gt; 0 (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1e-6" max="1000.0" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{0f887648-7f70-d6c1-fa7c-069f41bd7d7e}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{062a6a22-8b2e-d9b3-aa19-ea0167d7765c}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
@@ -68,16 +68,16 @@
       <Integer declaredType="Disturbance" min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    <ScalarVariable name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down; the rope holds the payload below the cart: |theta0| &lt;= pi/2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="h_max" valueReference="9" description="Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-7" max="0.01" start="0.0001"/>

@@ -256,12 +256,38 @@ def check_points(exe, fmu_dir, keys, pts):
         raise SpecError(run.stderr.strip())
 
 
-def progress(done, total, started, first):
-    rate = (done - first) / max(time.monotonic() - started, 1e-9)
-    eta = (total - done) / rate if rate > 0 else math.inf
-    eta_text = f"{eta:.0f} s" if math.isfinite(eta) else "?"
-    print(f"\r{done}/{total} runs, {rate:.1f} runs/s, ETA {eta_text}   ", end="",
-          file=sys.stderr, flush=True)
+class Progress:
+    """The sweep's progress on stderr: on a terminal one line rewritten in place (``\\r``)
+    at every finished chunk; in a log (stderr not a terminal) a plain line at every tenth
+    of the runs and at least every 30 s, so a long sweep leaves short lines."""
+
+    EVERY_S = 30.0
+
+    def __init__(self, total, done, stream=sys.stderr, clock=time.monotonic):
+        self.total, self.first, self.stream, self.clock = total, done, stream, clock
+        self.started = self.last_time = clock()
+        self.last_tenth = 10 * done // max(total, 1)
+        self.tty = stream.isatty()
+
+    def text(self, done):
+        rate = (done - self.first) / max(self.clock() - self.started, 1e-9)
+        eta = (self.total - done) / rate if rate > 0 else math.inf
+        eta_text = f"{eta:.0f} s" if math.isfinite(eta) else "?"
+        return f"{done}/{self.total} runs, {rate:.1f} runs/s, ETA {eta_text}"
+
+    def update(self, done):
+        if self.tty:
+            print(f"\r{self.text(done)}   ", end="", file=self.stream, flush=True)
+            return
+        tenth, now = 10 * done // max(self.total, 1), self.clock()
+        if tenth > self.last_tenth or now - self.last_time >= self.EVERY_S:
+            self.last_tenth, self.last_time = tenth, now
+            print(self.text(done), file=self.stream, flush=True)
+
+    def end(self):
+        """Ends the rewritten line (a terminal's); a log's lines are ended already."""
+        if self.tty:
+            print(file=self.stream)
 
 
 def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
@@ -312,8 +338,8 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
                                   [{k: p[k] for k in keys if k in p} for p in c],
                                   settings | {"step": float(step)}, pure=False)
                 futures[f] = c
-            started, finished = time.monotonic(), len(pts) - len(todo)
-            first = finished
+            finished = len(pts) - len(todo)
+            started, shown = time.monotonic(), Progress(len(pts), finished)
             try:
                 for f in as_completed(futures):
                     c = futures[f]
@@ -324,13 +350,15 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
                     pq.write_table(arrow_table(records), tmp)
                     tmp.replace(parts / f"{name}.parquet")
                     finished += len(c)
-                    progress(finished, len(pts), started, first)
+                    shown.update(finished)
             except KeyboardInterrupt:
-                print("\ninterrupted: the finished rows are kept; rerun to go on", file=sys.stderr)
+                shown.end()
+                print("interrupted: the finished rows are kept; rerun to go on", file=sys.stderr)
                 merge(home, pts)
                 raise
             elapsed = time.monotonic() - started
-            print(f"\nran {len(todo)} points in {elapsed:.2f} s "
+            shown.end()
+            print(f"ran {len(todo)} points in {elapsed:.2f} s "
                   f"({len(todo) / elapsed:.1f} points/s, from submission to the last row)",
                   file=sys.stderr)
     rows = merge(home, pts)

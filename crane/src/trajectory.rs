@@ -62,12 +62,13 @@ impl TrajectoryParams {
         theta_washout: 0.0,
     };
 
-    /// Checks `P_d, ϵ` finite, `k_v, k_a > 0`, `k_θ ≥ 0`.
+    /// Checks `P_d` finite, `k_v, k_a, ϵ > 0` (`ϵ ≤ 0` starts the transfer at or past its
+    /// midpoint), `k_θ, T_w ≥ 0`.
     pub fn validate(&self) -> Result<(), Error> {
         finite_parameter("P_d", self.p_d)?;
         positive("k_v", self.k_v)?;
         positive("k_a", self.k_a)?;
-        finite_parameter("epsilon", self.epsilon)?;
+        positive("epsilon", self.epsilon)?;
         non_negative("k_theta", self.k_theta)?;
         non_negative("theta_washout", self.theta_washout)?;
         Ok(())
@@ -385,6 +386,17 @@ mod tests {
             }),
             "epsilon"
         );
+        // ϵ ≤ 0 starts the transfer at or past its midpoint (ϵ = −5: 41.9 kN at t = 0).
+        assert_eq!(bad(TrajectoryParams { epsilon: 0.0, ..p }), "epsilon");
+        assert_eq!(bad(TrajectoryParams { epsilon: -5.0, ..p }), "epsilon");
+        assert!(Trajectory::new(TrajectoryParams { epsilon: 1e-6, ..p }).is_ok());
         assert_eq!(bad(TrajectoryParams { k_theta: -0.1, ..p }), "k_theta");
+        assert_eq!(
+            bad(TrajectoryParams {
+                theta_washout: -1.0,
+                ..p
+            }),
+            "theta_washout"
+        );
     }
 }

@@ -299,6 +299,65 @@ pub fn validate_table<M>(variables: &[Variable<M>]) -> Result<(), String> {
     Ok(())
 }
 
+/// What a model says each of its `Real` parameters' declared range must exclude, by
+/// name: `positive` ones have `min > 0` (masses, lengths, most gains: 0 or less is
+/// meaningless or unstable), `non_negative` ones `min = 0` (a gain, a time constant or
+/// a noise that 0 turns off), `signed` ones `min < 0 < max` (positions, initial states).
+#[derive(Clone, Copy, Debug)]
+pub struct RangeClasses<'a> {
+    /// `min > 0`.
+    pub positive: &'a [&'a str],
+    /// `min = 0`.
+    pub non_negative: &'a [&'a str],
+    /// `min < 0 < max`.
+    pub signed: &'a [&'a str],
+}
+
+/// Every way the `Real` parameters of `variables` break `classes`: a parameter without a
+/// declared `min` and `max` (finite, `min < max`), in no class or in more than one, or
+/// whose `min` is not its class's. Empty: every range is declared and means something.
+pub fn range_problems<M>(variables: &[Variable<M>], classes: RangeClasses<'_>) -> Vec<String> {
+    let mut problems = Vec::new();
+    for v in variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        let Type::Real { min, max, .. } = v.ty else {
+            continue;
+        };
+        let (Some(min), Some(max)) = (min, max) else {
+            problems.push(format!("{}: no declared min and max", v.name));
+            continue;
+        };
+        if !(min.is_finite() && max.is_finite() && min < max) {
+            problems.push(format!("{}: [{min}, {max}] is not a range", v.name));
+        }
+        let class = [
+            (classes.positive, min > 0.0, "min > 0"),
+            (classes.non_negative, min == 0.0, "min = 0"),
+            (classes.signed, min < 0.0 && max > 0.0, "min < 0 < max"),
+        ];
+        let named: Vec<_> = class
+            .iter()
+            .filter(|(names, _, _)| names.contains(&v.name))
+            .collect();
+        match named.as_slice() {
+            [(_, true, _)] => {}
+            [(_, false, rule)] => {
+                problems.push(format!("{}: declared [{min}, {max}], not {rule}", v.name));
+            }
+            [] => problems.push(format!("{}: in no range class", v.name)),
+            _ => problems.push(format!("{}: in more than one range class", v.name)),
+        }
+    }
+    for name in [classes.positive, classes.non_negative, classes.signed].concat() {
+        if !variables.iter().any(|v| v.name == name) {
+            problems.push(format!("{name}: classed, but not a variable"));
+        }
+    }
+    problems
+}
+
 /// The GUID: a deterministic hash (two FNV-1a 64-bit passes) of the model info and
 /// every row of the table, start values included, formatted as a UUID. Any change to
 /// the interface changes it; rebuilding the same interface does not.
@@ -460,6 +519,65 @@ mod tests {
     use super::*;
     use crate::Model;
     use crate::test_model::TestModel;
+
+    #[test]
+    fn range_problems_name_each_parameter_whose_range_means_nothing() {
+        let vars = TestModel::variables();
+        let classes = |positive, non_negative, signed| RangeClasses {
+            positive,
+            non_negative,
+            signed,
+        };
+        assert_eq!(
+            range_problems(vars, classes(&[], &["p"], &["q"])),
+            Vec::<String>::new()
+        );
+        assert_eq!(
+            range_problems(vars, classes(&["p"], &[], &["q"])),
+            ["p: declared [0, 10], not min > 0"]
+        );
+        assert_eq!(
+            range_problems(vars, classes(&[], &["p"], &["p", "q"])),
+            ["p: in more than one range class"]
+        );
+        assert_eq!(
+            range_problems(vars, classes(&[], &["q", "x"], &[])),
+            [
+                "p: in no range class",
+                "q: declared [-1, 1], not min = 0",
+                "x: classed, but not a variable"
+            ]
+        );
+        assert_eq!(
+            range_problems(vars, classes(&[], &["p"], &[])),
+            ["q: in no range class"]
+        );
+        // A parameter without a max, and one whose range is empty.
+        let open = Variable {
+            ty: Type::Real {
+                unit: None,
+                min: Some(0.0),
+                max: None,
+            },
+            ..*row("p")
+        };
+        let empty = Variable {
+            ty: Type::Real {
+                unit: None,
+                min: Some(1.0),
+                max: Some(1.0),
+            },
+            ..*row("q")
+        };
+        assert_eq!(
+            range_problems(&[open, empty], classes(&[], &[], &["p", "q"])),
+            [
+                "p: no declared min and max",
+                "q: [1, 1] is not a range",
+                "q: declared [1, 1], not min < 0 < max"
+            ]
+        );
+    }
 
     fn row(name: &str) -> &'static Variable<TestModel> {
         TestModel::variables()

@@ -165,6 +165,9 @@ const SWITCHINGS: &[(&str, &str)] = &[
 
 const BIG: Option<f64> = Some(1e6);
 const TINY: Option<f64> = Some(1e-6);
+/// The largest `Lambda`: Lemma 1's `Λ < 2 M_act` (`M_act ≥ M`) for the largest cart mass
+/// the plant accepts, 1e6 kg.
+const LAMBDA_MAX: f64 = 2e6;
 const ZERO: Option<f64> = Some(0.0);
 
 static VARIABLES: [Variable<ControllerFmu>; 50] = [
@@ -180,10 +183,10 @@ static VARIABLES: [Variable<ControllerFmu>; 50] = [
     real_parameter!(
         1,
         "Lambda",
-        "TDE gain Lambda, stable for 0 < Lambda < 2 M_act",
+        "TDE gain Lambda, stable for 0 < Lambda < 2 M_act (Lemma 1; the declared max is twice the plant's largest cart mass M)",
         Some("kg"),
         Some(1e-3),
-        BIG,
+        Some(LAMBDA_MAX),
         tde.lambda
     ),
     real_parameter!(
@@ -235,9 +238,9 @@ static VARIABLES: [Variable<ControllerFmu>; 50] = [
     real_parameter!(
         8,
         "epsilon",
-        "Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)",
+        "Trajectory start shift epsilon > 0 (paper: 0.1; 4 reproduces its settling times)",
         None,
-        Some(-1e3),
+        TINY,
         Some(1e3),
         tde.trajectory.epsilon
     ),
@@ -663,6 +666,57 @@ fmi_export::export_fmi3!(ControllerFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_parameter_declares_a_range_that_excludes_the_meaningless() {
+        let classes = fmi_export::table::RangeClasses {
+            // Lemma 1's Lambda > 0, the sliding and trajectory gains, epsilon (0 or less
+            // starts the transfer at or past its midpoint), the baselines' gains and
+            // nominal model, the limit, the estimators' densities, deviations and
+            // bounds, the boundary layer.
+            positive: &[
+                "Lambda",
+                "k_x",
+                "k",
+                "k_v",
+                "k_a",
+                "epsilon",
+                "wu_k_d",
+                "wu_k_E",
+                "wu_k_p",
+                "wu_lambda",
+                "lei_k_p",
+                "lei_k_d",
+                "lei_alpha1",
+                "M_nom",
+                "m_nom",
+                "L_nom",
+                "g_nom",
+                "F_max",
+                "kf_q_x",
+                "kf_q_theta",
+                "kf_sigma_x",
+                "kf_sigma_theta",
+                "levant_L_x",
+                "levant_L_theta",
+                "phi",
+            ],
+            // Gains and time constants that 0 turns off.
+            non_negative: &[
+                "eta",
+                "k_theta",
+                "lei_k1",
+                "lei_k2",
+                "tau_N",
+                "theta_washout",
+            ],
+            // The target, and Lei's alpha2, whose sign picks the reading
+            // (docs/baselines.md).
+            signed: &["P_d", "lei_alpha2"],
+        };
+        let problems = fmi_export::table::range_problems(ControllerFmu::variables(), classes);
+        assert!(problems.is_empty(), "{problems:#?}");
+    }
 
     /// The first force of the FMU's law against the same law built directly.
     fn first_force(fmu: &mut ControllerFmu, direct: Law) -> (f64, f64) {

@@ -158,8 +158,8 @@ static VARIABLES: [Variable<PlantFmu>; 41] = [
         "x0",
         "Initial cart position",
         Some("m"),
-        None,
-        None,
+        Some(-1e6),
+        Some(1e6),
         config.initial.x
     ),
     real_parameter!(
@@ -167,17 +167,17 @@ static VARIABLES: [Variable<PlantFmu>; 41] = [
         "v0",
         "Initial cart velocity",
         Some("m/s"),
-        None,
-        None,
+        Some(-1e3),
+        Some(1e3),
         config.initial.v
     ),
     real_parameter!(
         7,
         "theta0",
-        "Initial swing angle (0 = hanging down)",
+        "Initial swing angle (0 = hanging down; the rope holds the payload below the cart: |theta0| <= pi/2)",
         Some("rad"),
-        None,
-        None,
+        Some(-std::f64::consts::FRAC_PI_2),
+        Some(std::f64::consts::FRAC_PI_2),
         config.initial.theta
     ),
     real_parameter!(
@@ -185,8 +185,8 @@ static VARIABLES: [Variable<PlantFmu>; 41] = [
         "omega0",
         "Initial swing rate",
         Some("rad/s"),
-        None,
-        None,
+        Some(-1e3),
+        Some(1e3),
         config.initial.omega
     ),
     real_parameter!(
@@ -578,6 +578,46 @@ fmi_export::export_fmi3!(PlantFmu);
 mod tests {
     use super::*;
     use crane::plant::State;
+
+    #[test]
+    fn every_parameter_declares_a_range_that_excludes_the_meaningless() {
+        let classes = fmi_export::table::RangeClasses {
+            // Masses, the rope's length, gravity and the sub-step.
+            positive: &["M", "m", "L", "g", "h_max"],
+            // The rig's options: 0 is off (the paper's ideal sensors and drive).
+            non_negative: &[
+                "x_resolution",
+                "theta_resolution",
+                "x_noise",
+                "theta_noise",
+                "tau_drive",
+                "F_drive_max",
+                "dF_drive_max",
+                "dead_time",
+                "v_resolution",
+                "v_noise",
+                "omega_resolution",
+                "omega_noise",
+            ],
+            // The initial state, either way of 0.
+            signed: &["x0", "v0", "theta0", "omega0"],
+        };
+        let problems = fmi_export::table::range_problems(PlantFmu::variables(), classes);
+        assert!(problems.is_empty(), "{problems:#?}");
+        // The rope holds the payload below the cart: |theta0| <= pi/2.
+        let theta0 = PlantFmu::variables()
+            .iter()
+            .find(|v| v.name == "theta0")
+            .map(|v| v.ty);
+        assert_eq!(
+            theta0,
+            Some(fmi_export::table::Type::Real {
+                unit: Some("rad"),
+                min: Some(-std::f64::consts::FRAC_PI_2),
+                max: Some(std::f64::consts::FRAC_PI_2),
+            })
+        );
+    }
 
     #[test]
     fn model_exchange_refuses_each_rig_parameter_by_its_variable_name() {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CraneController" instantiationToken="{8487eebd-0299-17e3-ab58-62ccb2431a30}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CraneController" instantiationToken="{4714c2dd-fe3f-2357-8bb4-cefaa5b665be}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -82,14 +82,14 @@
   <ModelVariables>
     <Float64 name="time" valueReference="65535" description="Simulation time" causality="independent" variability="continuous"/>
     <Int32 name="law" valueReference="0" description="Control law: 1 = tde_smc: Proposed: time-delay estimation + sliding mode, eq. (18); 2 = wu: Wu et al., nominal model; 3 = lei: Lei et al., nominal model (not reproduced: docs/baselines.md)" causality="parameter" variability="fixed" initial="exact" declaredType="Law" min="1" max="3" start="1"/>
-    <Float64 name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0.001" max="1000000.0" start="35.0"/>
+    <Float64 name="Lambda" valueReference="1" description="TDE gain Lambda, stable for 0 &lt; Lambda &lt; 2 M_act (Lemma 1; the declared max is twice the plant&apos;s largest cart mass M)" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0.001" max="2000000.0" start="35.0"/>
     <Float64 name="k_x" valueReference="2" description="Sliding-surface gain k_x" causality="parameter" variability="fixed" initial="exact" declaredType="1/s" min="1e-6" max="1000000.0" start="10.0"/>
     <Float64 name="eta" valueReference="3" description="Switching gain eta" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0.0" max="1000000.0" start="2.0"/>
     <Float64 name="k" valueReference="4" description="Reaching-law gain k" causality="parameter" variability="fixed" initial="exact" declaredType="1/s" min="1e-6" max="1000000.0" start="40.0"/>
     <Float64 name="P_d" valueReference="5" description="Target position P_d (all laws)" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-1000000.0" max="1000000.0" start="3.0"/>
     <Float64 name="k_v" valueReference="6" description="Trajectory velocity coefficient k_v" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="1e-6" max="1000.0" start="1.2"/>
     <Float64 name="k_a" valueReference="7" description="Trajectory acceleration coefficient k_a" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="1e-6" max="1000.0" start="0.8"/>
-    <Float64 name="epsilon" valueReference="8" description="Trajectory start shift epsilon (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact" min="-1000.0" max="1000.0" start="0.1"/>
+    <Float64 name="epsilon" valueReference="8" description="Trajectory start shift epsilon &gt; 0 (paper: 0.1; 4 reproduces its settling times)" causality="parameter" variability="fixed" initial="exact" min="1e-6" max="1000.0" start="0.1"/>
     <Float64 name="k_theta" valueReference="9" description="Anti-sway gain k_theta" causality="parameter" variability="fixed" initial="exact" declaredType="m/(rad.s)" min="0.0" max="1000.0" start="3.5"/>
     <Int32 name="force_source" valueReference="10" description="Force paired with the measured acceleration in the TDE: 1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)" causality="parameter" variability="fixed" initial="exact" declaredType="ForceSource" min="1" max="3" start="1"/>
     <Float64 name="wu_k_d" valueReference="11" description="Wu et al.: k_d" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="1e-6" max="1000000.0" start="3.2"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CranePlant" instantiationToken="{0f887648-7f70-d6c1-fa7c-069f41bd7d7e}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CranePlant" instantiationToken="{062a6a22-8b2e-d9b3-aa19-ea0167d7765c}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
   <UnitDefinitions>
@@ -67,10 +67,10 @@
     <Float64 name="L" valueReference="2" description="Cable length L" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.01" max="1000.0" start="1.2"/>
     <Float64 name="g" valueReference="3" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0.01" max="1000.0" start="9.8"/>
     <Int32 name="disturbance" valueReference="4" description="State-dependent disturbance model: 1 = none: No state-dependent disturbance (d1 = d2 = 0 besides d1_ext, d2_ext); 2 = paper: Friction and drag of the paper&apos;s section 6.4" causality="parameter" variability="fixed" initial="exact" declaredType="Disturbance" min="1" max="2" start="1"/>
-    <Float64 name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.0"/>
-    <Float64 name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" start="0.0"/>
-    <Float64 name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" start="0.0"/>
-    <Float64 name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="0.0"/>
+    <Float64 name="x0" valueReference="5" description="Initial cart position" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-1000000.0" max="1000000.0" start="0.0"/>
+    <Float64 name="v0" valueReference="6" description="Initial cart velocity" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    <Float64 name="theta0" valueReference="7" description="Initial swing angle (0 = hanging down; the rope holds the payload below the cart: |theta0| &lt;= pi/2)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
+    <Float64 name="omega0" valueReference="8" description="Initial swing rate" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="-1000.0" max="1000.0" start="0.0"/>
     <Float64 name="h_max" valueReference="9" description="Largest RK4 sub-step; a step of length h takes ceil(h / h_max) equal sub-steps" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="1e-7" max="0.01" start="0.0001"/>
     <Float64 name="F" valueReference="10" description="Force on the cart, held over the step" causality="input" variability="continuous" declaredType="N" start="0.0"/>
     <Float64 name="d1_ext" valueReference="11" description="External matched disturbance on the cart" causality="input" variability="continuous" declaredType="N" start="0.0"/>

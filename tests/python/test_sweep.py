@@ -301,3 +301,52 @@ def to_toml(spec):
             lines += [f"[variants.{axis}.{name}]"] + [
                 (f'"{kk}"' if "." in kk else kk) + f" = {value(vv)}" for kk, vv in table.items()]
     return "\n".join(lines) + "\n"
+
+
+class _Stream:
+    """A stderr stand-in: a log file (not a terminal) or a terminal."""
+
+    def __init__(self, tty):
+        self.tty, self.text = tty, ""
+
+    def isatty(self):
+        return self.tty
+
+    def write(self, s):
+        self.text += s
+
+    def flush(self):
+        pass
+
+
+def test_progress_in_a_log_is_plain_lines_at_each_tenth_and_every_30_s():
+    now = [0.0]
+    log = _Stream(tty=False)
+    shown = sweep.Progress(1000, 0, stream=log, clock=lambda: now[0])
+    for done in range(1, 1001):
+        now[0] += 0.01
+        shown.update(done)
+    shown.end()
+    lines = log.text.splitlines()
+    assert "\r" not in log.text
+    assert [line.split()[0] for line in lines] == [f"{k * 100}/1000" for k in range(1, 11)]
+    # A slow sweep: a line every 30 s between the tenths too.
+    log = _Stream(tty=False)
+    shown = sweep.Progress(1000, 0, stream=log, clock=lambda: now[0])
+    for done in range(1, 50):
+        now[0] += 10.0
+        shown.update(done)
+    assert [line.split()[0] for line in log.text.splitlines()] == \
+        ["3/1000", "6/1000", "9/1000", "12/1000", "15/1000", "18/1000", "21/1000",
+         "24/1000", "27/1000", "30/1000", "33/1000", "36/1000", "39/1000", "42/1000",
+         "45/1000", "48/1000"]
+
+
+def test_progress_on_a_terminal_rewrites_one_line():
+    tty = _Stream(tty=True)
+    shown = sweep.Progress(10, 0, stream=tty, clock=lambda: 1.0)
+    for done in range(1, 11):
+        shown.update(done)
+    shown.end()
+    assert tty.text.count("\r") == 10 and tty.text.endswith("\n")
+    assert tty.text.count("\n") == 1

@@ -469,6 +469,24 @@ fn declared_ranges(host: &Host) -> Vec<(String, Option<f64>, Option<f64>)> {
 }
 
 #[test]
+fn lambdas_max_is_lemma_1s_bound_for_the_plants_largest_cart_mass() {
+    // Lemma 1: the estimate converges for 0 < Lambda < 2 M_act, M_act = M + m sin^2 theta >= M.
+    let max_of = |id: &str, name: &str| {
+        declared_ranges(&Host::new(id))
+            .into_iter()
+            .find(|(n, _, _)| n == name)
+            .and_then(|(_, _, max)| max)
+            .unwrap_or_else(|| panic!("{id}.{name} declares a max"))
+    };
+    let (lambda, cart) = (max_of("fmu_controller", "Lambda"), max_of("fmu_plant", "M"));
+    assert_eq!(
+        lambda,
+        2.0 * cart,
+        "Lambda's max {lambda} against the plant's M up to {cart}"
+    );
+}
+
+#[test]
 fn every_declared_range_is_enforced_with_name_and_range_and_bounds_are_accepted() {
     let mut checked = 0;
     for s in &SUBJECTS {
@@ -747,10 +765,25 @@ fn hostile_values_give_an_error_or_finite_outputs_never_nan_with_ok() {
             unsafe { plant.lib.fmi2FreeInstance(c) };
         }
     }
-    // Initial angles and rates past ±π, with the paper's friction and drag.
+    // Initial states, with the paper's friction and drag: refused at the set outside
+    // their declared ranges (|theta0| <= pi/2 …), else stepped.
+    let ranges = declared_ranges(&plant);
     for parameter in ["theta0", "omega0", "x0", "v0"] {
+        let (_, min, max) = ranges
+            .iter()
+            .find(|(name, _, _)| name == parameter)
+            .unwrap_or_else(|| panic!("{parameter} is declared"));
+        let (min, max) = (min.expect("a min"), max.expect("a max"));
         for value in HOSTILE.into_iter().filter(|v| v.is_finite()) {
             let tag = format!("hostile-plant-{parameter}-{value}");
+            if !(min..=max).contains(&value) {
+                let c = plant.instantiate(&tag);
+                assert_eq!(set_real(&plant, c, parameter, value), ERROR, "{tag}");
+                // SAFETY: live instance, freed once.
+                unsafe { plant.lib.fmi2FreeInstance(c) };
+                tally[1] += 1;
+                continue;
+            }
             let c = initialised(&plant, &tag, |c| {
                 assert_eq!(set_real(&plant, c, parameter, value), OK);
                 // SAFETY: live instance; `disturbance` = paper (2).
