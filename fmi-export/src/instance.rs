@@ -504,32 +504,12 @@ impl<M: Model> Instance<M> {
     }
 
     /// The variable `value` may be written to at `vr` now: the standard's per-variable
-    /// rules for the current state, then the range check.
+    /// rules for the current state ([`settable_in`]), then the range check.
     #[inline]
     fn check_set(&self, vr: u32, value: Value) -> Result<&'static Variable<M>, String> {
         let v = self.variable(vr, value)?;
-        let non_constant = v.variability != Variability::Constant;
-        let allowed = v.set.is_some()
-            && match self.sim.state {
-                State::Instantiated => {
-                    non_constant && matches!(v.initial, Some(Initial::Exact | Initial::Approx))
-                }
-                State::InitializationMode => {
-                    (non_constant && v.initial == Some(Initial::Exact))
-                        || v.causality == Causality::Input
-                }
-                State::StepComplete | State::EventMode => {
-                    v.causality == Causality::Input
-                        || (v.causality == Causality::Parameter
-                            && v.variability == Variability::Tunable)
-                }
-                // Continuous-time inputs only (the states go through
-                // `…SetContinuousStates`).
-                State::ContinuousTimeMode => {
-                    v.causality == Causality::Input && v.variability == Variability::Continuous
-                }
-                State::Terminated | State::Error => false,
-            };
+        let allowed =
+            v.set.is_some() && settable_in(self.sim.state, v.causality, v.variability, v.initial);
         if !allowed {
             return Err(self.not_settable(v));
         }
@@ -595,6 +575,43 @@ fn wrong_length(n: usize, what: &str, expected: usize) -> String {
 #[cold]
 fn not_finite(name: &str, x: f64) -> String {
     format!("{name} = {x} is not finite: the model's state is out of its range")
+}
+
+/// Whether `…Set*` may write a variable of this causality, variability and `initial` in
+/// `state`: FMI 2.0.5, "Definition of Model Variables (ModelVariables)", the rules after
+/// the table of `causality` and `variability` (this layer applies them to both standards):
+///
+/// - before initialization (`Instantiated`): `variability ≠ constant` and `initial =
+///   exact` or `approx` ("in order to set the corresponding start value");
+/// - during initialization: `variability ≠ constant` and `initial = exact`, or
+///   `causality = input`;
+/// - at a communication point or event instant: a tunable parameter, or an input;
+/// - in Continuous-Time Mode: a continuous input;
+/// - after termination or an error: nothing.
+pub(crate) fn settable_in(
+    state: State,
+    causality: Causality,
+    variability: Variability,
+    initial: Option<Initial>,
+) -> bool {
+    let non_constant = variability != Variability::Constant;
+    match state {
+        State::Instantiated => {
+            non_constant && matches!(initial, Some(Initial::Exact | Initial::Approx))
+        }
+        State::InitializationMode => {
+            (non_constant && initial == Some(Initial::Exact)) || causality == Causality::Input
+        }
+        State::StepComplete | State::EventMode => {
+            causality == Causality::Input
+                || (causality == Causality::Parameter && variability == Variability::Tunable)
+        }
+        // Continuous-time inputs only (the states go through `…SetContinuousStates`).
+        State::ContinuousTimeMode => {
+            causality == Causality::Input && variability == Variability::Continuous
+        }
+        State::Terminated | State::Error => false,
+    }
 }
 
 #[cold]
@@ -999,6 +1016,70 @@ mod tests {
     /// defined as a floating point type … The actual value may be inquired with
     /// `fmi3Get{VariableType}`." FMI 2.0 declares no such variable, so its value
     /// reference is unknown there, as it is for any other type in FMI 3.0.
+    /// FMI 2.0.5's rules for `fmi2SetXXX` ("Definition of Model Variables") for each state, on the combinations the standard names, including
+    /// those no table of ours has (a settable `approx` local, a constant): "during
+    /// initialization … if initial = exact, or if causality = input"; "before
+    /// initialization … if initial = exact or approx".
+    #[test]
+    fn set_follows_the_standards_rules_for_each_state_and_initial() {
+        use Causality::{Input, Local, Parameter};
+        use Variability::{Constant, Continuous, Fixed, Tunable};
+        let exact = Some(Initial::Exact);
+        let approx = Some(Initial::Approx);
+        let calculated = Some(Initial::Calculated);
+        let rows = [
+            // (causality, variability, initial), then settable in: instantiated,
+            // initialization, step complete / event, continuous time, terminated.
+            ((Parameter, Fixed, exact), [true, true, false, false, false]),
+            (
+                (Parameter, Tunable, exact),
+                [true, true, true, false, false],
+            ),
+            (
+                (Parameter, Constant, exact),
+                [false, false, false, false, false],
+            ),
+            ((Input, Continuous, None), [false, true, true, true, false]),
+            (
+                (Local, Continuous, approx),
+                [true, false, false, false, false],
+            ),
+            (
+                (Local, Continuous, exact),
+                [true, true, false, false, false],
+            ),
+            (
+                (Local, Continuous, calculated),
+                [false, false, false, false, false],
+            ),
+        ];
+        let states = [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::ContinuousTimeMode,
+            State::Terminated,
+        ];
+        for ((causality, variability, initial), expected) in rows {
+            for (state, expected) in states.into_iter().zip(expected) {
+                assert_eq!(
+                    settable_in(state, causality, variability, initial),
+                    expected,
+                    "{causality:?} {variability:?} {initial:?} in {state:?}"
+                );
+            }
+            assert_eq!(
+                settable_in(State::EventMode, causality, variability, initial),
+                settable_in(State::StepComplete, causality, variability, initial)
+            );
+            assert!(!settable_in(State::Error, causality, variability, initial));
+        }
+    }
+
+    /// FMI 3.0.2, "Variable Attributes" (`causality = independent`): "Exactly one variable of an FMU must be defined as
+    /// independent … The actual value may be inquired with fmi3Get{VariableType}" (`time`,
+    /// a Float64 at [`crate::TIME_VALUE_REFERENCE`], in no table). FMI 2.0 declares no
+    /// such variable: the same value reference is unknown there.
     #[test]
     fn time_is_a_float64_of_fmi3_alone() {
         let time = crate::TIME_VALUE_REFERENCE;
