@@ -14,5 +14,6 @@ cd "$(dirname "$0")/.."
 
 PY=$(scripts/python-env.sh tests)
 cargo run --quiet --release -p crane --bin reference -- target/reference
-cargo build --quiet --release -p crane-fmu-tests --bin run-fmu
-"$PY" tests/python/cross_check.py target/cross-check target/release/run-fmu "$@"
+. scripts/tools-profile.sh
+cargo build --quiet --profile "$tools_profile" -p crane-fmu-tests --bin run-fmu
+"$PY" tests/python/cross_check.py target/cross-check "$tools_dir"/run-fmu "$@"

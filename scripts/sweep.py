@@ -290,7 +290,7 @@ class Progress:
             print(file=self.stream)
 
 
-def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
+def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None, connect_timeout=10.0):
     spec = load_spec(spec_path)
     settings = {"stop_time": float(spec["stop_time"]), "step": float(spec["step"]),
                 "band": float(spec.get("band", 0.05))}
@@ -321,7 +321,7 @@ def sweep(spec_path, out, scheduler, workers, exe, fmu_dir, report=None):
         with ExitStack() as stack:
             try:
                 if scheduler:
-                    client = stack.enter_context(Client(scheduler, timeout="10s"))
+                    client = stack.enter_context(Client(scheduler, timeout=f"{connect_timeout}s"))
                 else:
                     cluster = stack.enter_context(LocalCluster(
                         n_workers=workers or os.cpu_count(), threads_per_worker=1,
@@ -411,11 +411,16 @@ def main():
     ap.add_argument("--batch", required=True, help="the crane-batch binary")
     ap.add_argument("--fmus", required=True, help="folder of fmu_plant.fmu, fmu_controller.fmu")
     ap.add_argument("--report", help="where the report goes (DIR/<name>/report.md)")
+    ap.add_argument("--connect-timeout", type=float, default=10.0,
+                    help="seconds to wait for --scheduler before giving up (10)")
     a = ap.parse_args()
     if a.workers is not None and a.workers < 1:
         sys.exit("--workers: at least 1")
+    if not a.connect_timeout > 0:
+        sys.exit("--connect-timeout: more than 0 s")
     try:
-        sweep(a.spec, a.out, a.scheduler, a.workers, a.batch, a.fmus, a.report)
+        sweep(a.spec, a.out, a.scheduler, a.workers, a.batch, a.fmus, a.report,
+              a.connect_timeout)
     except SpecError as e:
         sys.exit(str(e))
     except KeyboardInterrupt:

@@ -9,7 +9,7 @@
 # bindgen needs it) and a venv with Dask and pyarrow (scripts/sweep-requirements.txt);
 # packs the FMUs (scripts/package.sh).
 # Usage: scripts/sweep.sh SPEC.toml [--scheduler ADDRESS] [--out DIR] [--workers N]
-#                        [--report FILE]
+#                        [--report FILE] [--connect-timeout S]
 # The shipped study: scripts/sweep.sh studies/robustness.toml --report docs/robustness.md
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -22,11 +22,24 @@
 # venv with the pinned requirements.
 # Every step's header shows the seconds since the start. Ends with one line:
 # "tests: N passed, M failed".
-# Usage: scripts/test.sh
+# --quick: the inner loop, under 3 minutes warm: cargo fmt --check, clippy, and the
+# unit and in-process tests of every crate (no packed FMU, no other platform, no
+# pytest); CI runs everything.
+# The tests crate's tools (crane-batch, run-fmu, hil-latency, the valgrind workloads) run
+# as `cargo test` built them, in the test profile (CRANE_TOOLS_PROFILE=dev,
+# scripts/tools-profile.sh): the same code without a release build of the fmi importer's
+# tree, which cost a cold run 1.5 min. The tests venv installs while the main job builds.
+# Usage: scripts/test.sh [--quick]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 step() { printf "\n==> [%d s] %s\n" "$SECONDS" "$*"; }
+quick=false
+case "${1:-}" in
+  --quick) quick=true ;;
+  "") ;;
+  *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+esac
 
 step "toolchain and system packages"
 if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
@@ -40,7 +53,41 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-PY=$(scripts/python-env.sh tests)
+export CRANE_TOOLS_PROFILE=dev
+
+if $quick; then
+  log=$(mktemp)
+  trap 'rm -f "$log"' EXIT
+  step "cargo fmt --check"
+  cargo fmt --all -- --check
+  step "cargo clippy --all-targets --all-features -- -D warnings"
+  cargo clippy --workspace --all-targets --all-features -- -D warnings
+  step "unit and in-process tests (crane, fmi-export, the model crates, the packer; the house)"
+  echo "skipped: packing_twice_gives_the_bytes_of_the_shipped_fmu (compares with the packed" \
+    "target/fmu, which --quick does not build), the black-box suites of tests/ and pytest (they load" \
+    "the packed FMUs): scripts/test.sh without --quick runs them"
+  cargo test -q -p crane -p fmi-export -p fmu-plant -p fmu-controller -p model-description -- \
+    --skip packing_twice_gives_the_bytes_of_the_shipped_fmu 2>&1 | tee "$log"
+  cargo test -q -p crane-fmu-tests --test imports 2>&1 | tee -a "$log"
+  step "done (--quick)"
+  awk '/^test result:/ { p += $4; f += $6 } END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"
+  exit 0
+fi
+
+# The main level of the venv now (the main job links with its cargo-zigbuild); the rest
+# installs in the background while the main job builds, and is waited for below.
+scripts/python-env.sh main >/dev/null
+venv_log=$(mktemp)
+scripts/python-env.sh tests >"$venv_log.out" 2>"$venv_log" &
+venv_pid=$!
+venv() {
+  if [ -n "${venv_pid:-}" ]; then
+    wait "$venv_pid" || { cat "$venv_log" >&2; echo "the tests venv failed to install" >&2; exit 1; }
+    cat "$venv_log" >&2
+    venv_pid=
+  fi
+  PY=$(cat "$venv_log.out")
+}
 
 step "the main job on a bare machine: no importer in its build, libclang hidden"
 # What the main job builds (the FMU libraries, their packing binaries, crane's reference
@@ -66,14 +113,14 @@ cargo run --quiet --release -p crane --bin reference -- target/reference
 step "the documentation in a real browser: both FMUs' pages and the main job's report (Chromium)"
 scripts/check-docs.sh target/main-job
 
-step "HIL latency, briefly (10^4 steps through both FMUs' C ABI)"
-cargo run --quiet --release -p crane-fmu-tests --bin hil-latency -- --steps 10000
-
 log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+trap 'rm -f "$log" "$venv_log" "$venv_log.out"' EXIT
 
 step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
+
+step "HIL latency, briefly (10^4 steps through both FMUs' C ABI; cargo test's build: scripts/bench.sh measures in release)"
+cargo run --quiet -p crane-fmu-tests --bin hil-latency -- --steps 10000
 
 step "the benchmarks: built, and each criterion benchmark run once (scripts/bench.sh measures)"
 # In the test profile, on cargo test's artifacts (a release build of the benchmarks took
@@ -92,6 +139,7 @@ step "the release: FMUs with five platforms' binaries, the SSP, SBOMs, SHA256SUM
 scripts/release.sh target/dist
 
 step "the packages do not depend on the checkout's path (scripts/check-reproducible.sh)"
+venv
 scripts/check-reproducible.sh
 
 step "valgrind memcheck: instance and FMU-state cycles, fuzzed calls"
@@ -106,8 +154,9 @@ scripts/cross-check.sh target/dist
 step "mutation testing is set up (scripts/mutants.sh --list; the full run is its own script)"
 scripts/mutants.sh --list
 
-step "pytest"
-"$PY" -m pytest -q tests/python 2>&1 | tee -a "$log"
+step "pytest (two workers, pytest-xdist)"
+venv
+"$PY" -m pytest -q -n 2 tests/python 2>&1 | tee -a "$log"
 
 step "done"
 # `set -o pipefail` has already stopped the script if a suite failed.

@@ -21,7 +21,8 @@ if ! command -v valgrind >/dev/null 2>&1; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
 fi
-cargo build --quiet --release -p crane-fmu-tests --bin leak-cycles --bin fuzz-calls --bin fuzz3-calls
+. scripts/tools-profile.sh
+cargo build --quiet --profile "$tools_profile" -p crane-fmu-tests --bin leak-cycles --bin fuzz-calls --bin fuzz3-calls
 
 memcheck() {
   local name=$1; shift
@@ -40,7 +41,7 @@ memcheck() {
   fi
 }
 
-memcheck leak-cycles target/release/leak-cycles "$cycles"
-memcheck fuzz target/release/fuzz-calls "$calls"
-memcheck fuzz3 target/release/fuzz3-calls "${3:-2000}"
+memcheck leak-cycles "$tools_dir"/leak-cycles "$cycles"
+memcheck fuzz "$tools_dir"/fuzz-calls "$calls"
+memcheck fuzz3 "$tools_dir"/fuzz3-calls "${3:-2000}"
 echo "valgrind: clean"

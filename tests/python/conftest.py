@@ -2,6 +2,7 @@
 packed from other sources than those of this checkout (the packing binary's --check)."""
 
 import functools
+import os
 import subprocess
 from pathlib import Path
 
@@ -9,6 +10,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
+# The tests crate's tools (crane-batch): release, or the test profile's with
+# CRANE_TOOLS_PROFILE=dev (scripts/tools-profile.sh; scripts/test.sh sets it).
+TOOLS_PROFILE = os.environ.get("CRANE_TOOLS_PROFILE", "release")
+TOOLS_DIR = ROOT / "target" / {"release": "release", "dev": "debug"}[TOOLS_PROFILE]
 
 
 @functools.cache

@@ -14,19 +14,19 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, ROOT, TOOLS_DIR, TOOLS_PROFILE
 
 sys.path.insert(0, str(ROOT / "scripts"))
 import sweep  # noqa: E402
 
-BATCH = ROOT / "target" / "release" / "crane-batch"
+BATCH = TOOLS_DIR / "crane-batch"
 PY = sys.executable
 
 
 @pytest.fixture(scope="module", autouse=True)
 def batch_binary():
-    subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "crane-fmu-tests",
-                    "--bin", "crane-batch"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--quiet", "--profile", TOOLS_PROFILE, "-p",
+                    "crane-fmu-tests", "--bin", "crane-batch"], cwd=ROOT, check=True)
 
 
 def write_spec(tmp_path, text, name="spec.toml"):
@@ -120,7 +120,8 @@ def test_spec_errors_are_refused_before_anything_runs(tmp_path, body, expected):
 def test_an_unreachable_scheduler_is_a_clear_error(tmp_path):
     spec = write_spec(tmp_path, 'name = "a"\nstop_time = 1.0\nstep = 1e-3\n[grid]\n"plant.m" = [1]\n')
     port = free_port()
-    run = run_sweep(spec, tmp_path / "out", "--scheduler", f"tcp://127.0.0.1:{port}", check=False)
+    run = run_sweep(spec, tmp_path / "out", "--scheduler", f"tcp://127.0.0.1:{port}",
+                    "--connect-timeout", "1", check=False)
     assert run.returncode != 0
     assert f"cannot reach the Dask scheduler tcp://127.0.0.1:{port}" in run.stderr, run.stderr
 

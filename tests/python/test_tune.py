@@ -13,10 +13,10 @@ import pyarrow.parquet as pq
 import pytest
 from fmpy.ssp.ssd import read_ssv
 
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, ROOT, TOOLS_DIR, TOOLS_PROFILE
 from crane_master import run_gauss_seidel
 
-BATCH = ROOT / "target" / "release" / "crane-batch"
+BATCH = TOOLS_DIR / "crane-batch"
 PACK = ROOT / "target" / "release" / "pack_controller"
 
 SLOW_DRIVE = """
@@ -44,10 +44,11 @@ P_d = 3.0
 
 @pytest.fixture(scope="module", autouse=True)
 def binaries():
-    for package, binary, *features in [("crane-fmu-tests", "crane-batch"),
-                                       ("fmu-controller", "pack_controller", "--features", "pack")]:
-        subprocess.run(["cargo", "build", "--quiet", "--release", "-p", package, *features,
-                        "--bin", binary], cwd=ROOT, check=True)
+    for profile, package, binary, *features in [
+            (TOOLS_PROFILE, "crane-fmu-tests", "crane-batch"),
+            ("release", "fmu-controller", "pack_controller", "--features", "pack")]:
+        subprocess.run(["cargo", "build", "--quiet", "--profile", profile, "-p", package,
+                        *features, "--bin", binary], cwd=ROOT, check=True)
 
 
 def tune(tmp_path, text):
