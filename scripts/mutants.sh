@@ -15,11 +15,17 @@
 # (they refuse stale FMUs), so they are not the judge here. Writes
 # target/mutants/<crate>/mutants.out, and the report (scripts/mutants_report.py: the
 # score, every missed mutant with its argument from docs/testing/equivalent.txt or NOT
-# ARGUED) to docs/testing/<crate>.md, or for a filtered run to
+# ARGUED): for a run of all mutants docs/testing/<crate>.md with the outcome of each,
+# docs/testing/<crate>.mutants.tsv (a committed tree only); for a filtered run
 # target/mutants/<crate>/report.md unless --report names a file. Exits 1 if a missed
 # mutant is not argued. All four crates take about three hours on 2 cores.
+# --since-report keeps a crate's report current without that: it runs --in-diff on
+# everything the crate's src changed since the commit of docs/testing/<crate>.mutants.tsv
+# (git diff -U0), and merges: each mutant on a changed line takes its new outcome, every
+# other its outcome there (scripts/mutants_report.py merge); a mutant it cannot place is
+# an error.
 # Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [--shard K/N]
-#                           [--report FILE] [crate ...]
+#                           [--report FILE] [--since-report] [crate ...]
 #   (default: all four crates; --re: only the mutants whose name matches, e.g. to re-judge
 #   a run's missed ones; --in-diff: only those on the lines a diff changes, e.g. new code;
 #   --shard K/N: the K-th of N interleaved parts, a sample)
@@ -30,10 +36,11 @@ version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
   cargo install --locked cargo-mutants --version "$version"
 fi
-list=() filter=() report=
+list=() filter=() report= since=false
 while [ $# -gt 0 ]; do
   case "$1" in
     --list) list=(--list); shift ;;
+    --since-report) since=true; shift ;;
     --re|--in-diff|--shard) filter+=("$1" "$2"); shift 2 ;;
     --report) report=$2; shift 2 ;;
     *) break ;;
@@ -41,7 +48,7 @@ while [ $# -gt 0 ]; do
 done
 crates=("$@")
 # The commit the mutants are made from (the working tree's changes, if any, come along).
-MUTANTS_COMMIT="$(git log -1 --format=%h)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
+MUTANTS_COMMIT="$(git rev-parse HEAD)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
 export MUTANTS_COMMIT
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi-export fmu-plant fmu-controller)
 
@@ -61,6 +68,28 @@ for crate in "${crates[@]}"; do
     continue
   fi
   out=target/mutants/$crate
+  if $since; then
+    base=docs/testing/$crate.mutants.tsv
+    [ -f "$base" ] || { echo "$base is missing: run scripts/mutants.sh $crate (all mutants) first" >&2; exit 2; }
+    git diff --quiet HEAD || { echo "--since-report needs a committed tree: commit first" >&2; exit 2; }
+    from=$(head -1 "$base" | sed 's/^# commit //')
+    out=target/mutants/$crate-since
+    rm -rf "$out" && mkdir -p "$out"
+    git diff -U0 "$from" HEAD -- "$crate/src" > "$out/changes.diff"
+    cargo mutants --list -p "$crate" > "$out/list.txt"
+    if [ -s "$out/changes.diff" ]; then
+      status=0
+      cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" \
+        --in-diff "$out/changes.diff" "${skip[@]}" || status=$?
+      if [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 3 ]; then
+        echo "cargo mutants failed on $crate (exit $status)" >&2
+        exit "$status"
+      fi
+    fi
+    python3 scripts/mutants_report.py merge "$crate" "$base" "$out/changes.diff" "$out" \
+      "$out/list.txt" "docs/testing/$crate.md" "$base" || unargued=1
+    continue
+  fi
   mkdir -p "$out"
   status=0
   cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" "${filter[@]}" "${skip[@]}" || status=$?
@@ -70,10 +99,11 @@ for crate in "${crates[@]}"; do
     exit "$status"
   fi
   if [ ${#filter[@]} -eq 0 ]; then
-    scope="all mutants" file=docs/testing/$crate.md
+    python3 scripts/mutants_report.py run "$crate" "$out" "all mutants" "docs/testing/$crate.md" \
+      "docs/testing/$crate.mutants.tsv" || unargued=1
   else
-    scope="${filter[*]}" file=${report:-$out/report.md}
+    python3 scripts/mutants_report.py run "$crate" "$out" "${filter[*]}" \
+      "${report:-$out/report.md}" || unargued=1
   fi
-  python3 scripts/mutants_report.py "$crate" "$out" "$scope" "$file" || unargued=1
 done
 exit "${unargued:-0}"
