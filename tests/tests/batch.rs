@@ -161,14 +161,25 @@ fn unknown_keys_and_bad_values_are_refused_with_every_problem_named() {
 #[test]
 fn a_point_that_fails_keeps_its_row_with_the_reason() {
     let fmus = Fmus::import();
-    let batch = Batch::new(&fmus, &keys()).unwrap();
-    // A negative ϵ makes the trajectory ask for more than 20 kN at once.
-    let values = batch.parse(&["8", "1.2", "none", "tde_smc", "-5"]).unwrap();
+    // Lambda past Lemma 1's bound 2 M_act (M = 24 kg): the estimate's error grows by
+    // |1 - Lambda/M_act| > 1 a sample, and the force passes 20 kN within a few samples.
+    let batch = Batch::new(&fmus, &["controller.Lambda".to_string()]).unwrap();
+    let values = batch.parse(&["100"]).unwrap();
     let row = batch.run("fails", &values, &Settings::DEFAULT);
     assert!(row.diverged, "{row:?}");
     assert_eq!(row.t_s, None);
     let e = row.error.unwrap();
-    assert!(e.starts_with("diverged at t = 0 s"), "{e}");
+    let t: f64 = e
+        .strip_prefix("diverged at t = ")
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("{e}"));
+    assert!(t < 0.1, "{e}");
+    // A negative epsilon, which once asked for 41.9 kN at t = 0, is refused before any run.
+    let batch = Batch::new(&fmus, &keys()).unwrap();
+    let values = batch.parse(&["8", "1.2", "none", "tde_smc", "-5"]).unwrap();
+    let e = batch.check("epsilon", &values).unwrap_err();
+    assert!(e.contains("epsilon = -5"), "{e}");
 }
 
 #[test]
