@@ -670,4 +670,35 @@ mod tests {
             .unwrap();
         assert_eq!(fmu.outputs(), y);
     }
+
+    /// Under Co-Simulation the outputs are the last step's (with the force the plant
+    /// applied over it, and the sensors' readings); under Model Exchange those of the
+    /// state the importer set, with `F_applied = F` (docs/architecture.md).
+    #[test]
+    fn outputs_are_the_steps_in_co_simulation_and_the_set_states_in_model_exchange() {
+        use fmi_export::Model;
+        let mut cs = PlantFmu::default();
+        cs.config.sensors.x_resolution = 1e-3;
+        cs.initialize(0.0).unwrap();
+        cs.force = 40.0;
+        cs.do_step(0.0, 1e-3).unwrap();
+        let stepped = *cs.plant.as_ref().unwrap().outputs();
+        let y = cs.outputs();
+        assert_eq!(y, stepped);
+        assert_eq!(y.f_applied, 40.0);
+        assert!(y.x_meas != y.state.x, "{y:?}: the quantised reading");
+
+        let mut me = PlantFmu::default();
+        me.initialize_model_exchange(0.0).unwrap();
+        me.force = 12.5;
+        let x = [0.25, -0.5, 0.125, 0.75];
+        me.set_continuous_states(&x);
+        let mut read = [0.0; 4];
+        me.continuous_states(&mut read);
+        assert_eq!(read, x);
+        let y = me.outputs();
+        assert_eq!([y.state.x, y.state.v, y.state.theta, y.state.omega], x);
+        assert_eq!(y.f_applied, 12.5);
+        assert_eq!((y.x_meas, y.theta_meas), (x[0], x[2]));
+    }
 }
