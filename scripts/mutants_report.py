@@ -245,8 +245,9 @@ def main(argv):
         scope = (f"all mutants: the {len(placed) - rerun} on lines unchanged since "
                  f"`{base_commit[:7]}` as they were there, the {rerun} on changed lines "
                  f"run again with --in-diff")
-        return report(crate, placed, scope, commit, f"the --in-diff run ended {ended(out)}",
-                      path)
+        ran = (Path(out) / "mutants.out" / "outcomes.json").exists()
+        when = f"the --in-diff run ended {ended(out)}" if ran else "with nothing to run again"
+        return report(crate, placed, scope, commit, when, path)
     print(__doc__, file=sys.stderr)
     return 2
 
