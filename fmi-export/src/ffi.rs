@@ -886,3 +886,14 @@ pub unsafe fn get_vector<M: Model>(
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_logger_shows_as_logger_in_a_requests_debug() {
+        let logger = Logger::new(|_, _, _, _| {});
+        assert_eq!(format!("{logger:?}"), "Logger");
+    }
+}

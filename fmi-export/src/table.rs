@@ -577,6 +577,23 @@ mod tests {
                 "q: declared [1, 1], not min < 0 < max"
             ]
         );
+        // Signed means either way of 0: a range that ends at 0 is not.
+        let ending = |min, max| Variable {
+            ty: Type::Real {
+                unit: None,
+                min: Some(min),
+                max: Some(max),
+            },
+            ..*row("q")
+        };
+        assert_eq!(
+            range_problems(&[ending(0.0, 1.0)], classes(&[], &[], &["q"])),
+            ["q: declared [0, 1], not min < 0 < max"]
+        );
+        assert_eq!(
+            range_problems(&[ending(-1.0, 0.0)], classes(&[], &[], &["q"])),
+            ["q: declared [-1, 0], not min < 0 < max"]
+        );
     }
 
     fn row(name: &str) -> &'static Variable<TestModel> {
