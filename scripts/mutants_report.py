@@ -165,7 +165,7 @@ def merge(base, base_commit, patch, diff_run, now_list):
     return placed, unplaced
 
 
-def report(crate, outcomes, scope, commit, when, path):
+def report(crate, outcomes, scope, commit, when, path, listed=False):
     argued = {}
     for line in lines(ROOT / "docs/testing/equivalent.txt"):
         if not line.startswith("#"):
@@ -187,8 +187,9 @@ def report(crate, outcomes, scope, commit, when, path):
     text = [
         f"# Mutation testing: {crate}",
         "",
-        f"Written by `scripts/mutants.sh` ({scope}), {when}, on the tree of `{shown}`; "
-        f"the outcome of each mutant: [`{crate}.mutants.tsv`]({crate}.mutants.tsv).",
+        f"Written by `scripts/mutants.sh` ({scope}), {when}, on the tree of `{shown}`"
+        + (f"; the outcome of each mutant: [`{crate}.mutants.tsv`]({crate}.mutants.tsv)."
+           if listed else "."),
         "",
         "| mutants | caught | timeouts | missed | of them killed elsewhere | of them equivalent "
         "| unviable | score |",
@@ -225,7 +226,8 @@ def main(argv):
             if "uncommitted" in commit:
                 raise SystemExit("a full run's outcomes need a committed tree: commit first")
             write_outcome_list(argv[5], commit, outcomes)
-        return report(crate, outcomes, scope, commit, f"the run ended {ended(out)}", path)
+        return report(crate, outcomes, scope, commit, f"the run ended {ended(out)}", path,
+                      listed=len(argv) == 6)
     if len(argv) == 8 and argv[0] == "merge":
         crate, base_list, patch, out, now_file, path, outcomes_path = argv[1:8]
         base_commit, base = read_outcome_list(base_list)
@@ -247,7 +249,7 @@ def main(argv):
                  f"run again with --in-diff")
         ran = (Path(out) / "mutants.out" / "outcomes.json").exists()
         when = f"the --in-diff run ended {ended(out)}" if ran else "with nothing to run again"
-        return report(crate, placed, scope, commit, when, path)
+        return report(crate, placed, scope, commit, when, path, listed=True)
     print(__doc__, file=sys.stderr)
     return 2
 
