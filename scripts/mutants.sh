@@ -51,6 +51,12 @@ crates=("$@")
 MUTANTS_COMMIT="$(git rev-parse HEAD)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
 export MUTANTS_COMMIT
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi-export fmu-plant fmu-controller)
+# A merged report states HEAD's commit: the tree must be HEAD's (checked once: the reports
+# it writes change the tree).
+if $since && ! git diff --quiet HEAD; then
+  echo "--since-report needs a committed tree: commit first" >&2
+  exit 2
+fi
 
 # Compares the shipped target/fmu with a fresh packing: a mutant's scratch tree has no build.
 shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
@@ -71,7 +77,6 @@ for crate in "${crates[@]}"; do
   if $since; then
     base=docs/testing/$crate.mutants.tsv
     [ -f "$base" ] || { echo "$base is missing: run scripts/mutants.sh $crate (all mutants) first" >&2; exit 2; }
-    git diff --quiet HEAD || { echo "--since-report needs a committed tree: commit first" >&2; exit 2; }
     from=$(head -1 "$base" | sed 's/^# commit //')
     out=target/mutants/$crate-since
     rm -rf "$out" && mkdir -p "$out"
