@@ -216,44 +216,63 @@ fn no_two_files_of_a_crate_import_each_other_in_a_loop() {
     assert!(cycles.is_empty(), "import cycles:\n{}", cycles.join("\n"));
 }
 
+/// A crate's `src` of `files` (path, text) in a fresh temporary directory.
+fn tree(name: &str, files: &[(&str, &str)]) -> PathBuf {
+    let src = std::env::temp_dir()
+        .join(format!("imports-{}-{name}", std::process::id()))
+        .join("src");
+    let _ = std::fs::remove_dir_all(&src);
+    for (path, text) in files {
+        let path = src.join(path);
+        std::fs::create_dir_all(path.parent().expect("a folder")).expect("a folder");
+        std::fs::write(path, text).expect("a source file");
+    }
+    src
+}
+
+fn module(path: &[&str]) -> Module {
+    path.iter().map(|p| p.to_string()).collect()
+}
+
 #[test]
 fn the_checker_sees_a_loop_through_super_and_one_through_a_child() {
-    let modules: BTreeSet<Module> = [vec![], vec!["a".to_string()], vec!["b".to_string()]]
-        .into_iter()
-        .collect();
-    let a = vec!["a".to_string()];
-    let b = vec!["b".to_string()];
-    // `crate::b::f` from a, `super::a::g` from b: a → b → a.
-    let mut graph = BTreeMap::new();
-    graph.insert(
-        a.clone(),
-        paths_after(&code("use crate::b::f; // crate::a"), "crate")
-            .iter()
-            .map(|p| reached(&modules, &[], p))
-            .collect(),
+    // a names b through `crate::`, b names a through `super::`: a → b → a.
+    let src = tree(
+        "super",
+        &[
+            ("lib.rs", "mod a;\nmod b;\n"),
+            ("a.rs", "use crate::b::f; // crate::a\n"),
+            ("b.rs", "pub fn f() { super::a::g() }\n"),
+        ],
     );
-    graph.insert(
-        b.clone(),
-        paths_after(&code("fn h() { super::a::g() }"), "super")
-            .iter()
-            .map(|p| reached(&modules, &[], p))
-            .collect(),
+    let (a, b) = (module(&["a"]), module(&["b"]));
+    assert_eq!(cycle(&imports(&src)), Some(vec![a.clone(), b, a]));
+    // A parent that calls into its child, whose code names the parent: p → p::c → p.
+    let src = tree(
+        "child",
+        &[
+            ("lib.rs", "mod p;\n"),
+            ("p/mod.rs", "mod c;\npub fn g() { c::f() }\npub fn h() {}\n"),
+            ("p/c.rs", "pub fn f() { super::h() }\n"),
+        ],
     );
-    assert_eq!(cycle(&graph), Some(vec![a.clone(), b.clone(), a.clone()]));
-    // Without the second edge, no loop; comments and test code name nothing.
-    graph.insert(
-        b.clone(),
-        paths_after(&code("// super::a\n#[cfg(test)]\nuse super::a;"), "super")
-            .iter()
-            .map(|p| reached(&modules, &[], p))
-            .collect(),
+    let (p, c) = (module(&["p"]), module(&["p", "c"]));
+    assert_eq!(cycle(&imports(&src)), Some(vec![p.clone(), c, p]));
+    // Declarations, comments and test code name nothing: no loop.
+    let src = tree(
+        "none",
+        &[
+            ("lib.rs", "mod a;\nmod b;\n"),
+            ("a.rs", "use crate::b::f;\n"),
+            (
+                "b.rs",
+                "// super::a\npub fn f() {}\n#[cfg(test)]\nuse super::a;\n",
+            ),
+        ],
     );
-    assert_eq!(cycle(&graph), None);
+    assert_eq!(cycle(&imports(&src)), None);
     assert_eq!(
         paths_after("use crate::{x::y, z};", "crate"),
-        vec![
-            vec!["x".to_string(), "y".to_string()],
-            vec!["z".to_string()]
-        ]
+        vec![module(&["x", "y"]), module(&["z"])]
     );
 }
