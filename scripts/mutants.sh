@@ -91,8 +91,25 @@ for crate in "${crates[@]}"; do
         exit "$status"
       fi
     fi
+    status=0
     python3 scripts/mutants_report.py merge "$crate" "$base" "$out/changes.diff" "$out" \
-      "$out/list.txt" "docs/testing/$crate.md" "$base" || unargued=1
+      "$out/list.txt" "docs/testing/$crate.md" "$base" || status=$?
+    [ "$status" -le 1 ] || exit "$status"
+    # A missed mutant on an unchanged line kept its old outcome: a new test may kill it.
+    missed=$(python3 scripts/mutants_report.py missed "$base")
+    if [ -n "$missed" ]; then
+      status=0
+      cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out-again" \
+        --re "$missed" "${skip[@]}" || status=$?
+      if [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 3 ]; then
+        echo "cargo mutants failed on $crate (exit $status)" >&2
+        exit "$status"
+      fi
+      python3 scripts/mutants_report.py rejudge "$crate" "$base" "$out-again" \
+        "docs/testing/$crate.md" || unargued=1
+    elif [ "$status" -ne 0 ]; then
+      unargued=1
+    fi
     continue
   fi
   mkdir -p "$out"

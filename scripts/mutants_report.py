@@ -27,6 +27,14 @@ Usage:
     OUTCOMES: where the outcome list goes, for a run of all mutants)
   python3 scripts/mutants_report.py merge CRATE BASE_OUTCOMES PATCH OUT_DIR LIST REPORT OUTCOMES
     (LIST: the file of `cargo mutants --list -p CRATE` now)
+  python3 scripts/mutants_report.py missed OUTCOMES
+    (prints a regex of the missed mutants of an outcome list, for cargo mutants --re)
+  python3 scripts/mutants_report.py rejudge CRATE OUTCOMES OUT_DIR REPORT
+    (the outcomes of a --re run of the missed ones replace theirs; the report is rewritten)
+
+A merge keeps a missed mutant's old outcome on an unchanged line, though a new test may
+kill it now: scripts/mutants.sh --since-report therefore judges the merged list's missed
+mutants again (`missed`, then `rejudge`).
 """
 
 import datetime
@@ -250,6 +258,24 @@ def main(argv):
         ran = (Path(out) / "mutants.out" / "outcomes.json").exists()
         when = f"the --in-diff run ended {ended(out)}" if ran else "with nothing to run again"
         return report(crate, placed, scope, commit, when, path, listed=True)
+    if len(argv) == 2 and argv[0] == "missed":
+        _, outcomes = read_outcome_list(argv[1])
+        names = sorted(n for n, o in outcomes.items() if o == "missed")
+        print("|".join("^" + re.escape(n) + "$" for n in names))
+        return 0
+    if len(argv) == 5 and argv[0] == "rejudge":
+        crate, listed, out, path = argv[1:5]
+        commit, outcomes = read_outcome_list(listed)
+        again = run_outcomes(out)
+        stray = sorted(set(again) - set(outcomes))
+        if stray:
+            raise SystemExit(f"{crate}: judged again but not in {listed}: {stray}")
+        outcomes.update(again)
+        write_outcome_list(listed, commit, outcomes)
+        scope = (f"all mutants, merged (see the outcome list's commit), and the {len(again)} "
+                 f"missed there judged again with --re")
+        return report(crate, outcomes, scope, commit, f"the --re run ended {ended(out)}", path,
+                      listed=True)
     print(__doc__, file=sys.stderr)
     return 2
 

@@ -896,4 +896,20 @@ mod tests {
         let logger = Logger::new(|_, _, _, _| {});
         assert_eq!(format!("{logger:?}"), "Logger");
     }
+
+    #[test]
+    fn a_component_shows_its_instance_name() {
+        use crate::instance::{Interface, Standard};
+        let c = Component::<crate::test_model::TestModel> {
+            magic: MAGIC,
+            guid: String::new(),
+            instance: Instance::new(Standard::Fmi2, Interface::CoSimulation),
+            name: CString::new("crane").unwrap(),
+            logger: Logger::new(|_, _, _, _| {}),
+            logging_on: false,
+            categories: [true; crate::LOG_CATEGORIES.len()],
+            states: Vec::new(),
+        };
+        assert_eq!(format!("{c:?}"), r#"Component { name: "crane" }"#);
+    }
 }

@@ -1016,6 +1016,37 @@ mod tests {
     /// defined as a floating point type … The actual value may be inquired with
     /// `fmi3Get{VariableType}`." FMI 2.0 declares no such variable, so its value
     /// reference is unknown there, as it is for any other type in FMI 3.0.
+    /// `fmi3GetNumberOfContinuousStates` and `…EventIndicators`: FMI 3.0 Model Exchange
+    /// alone, in every state (FMI 2.0 has no such call; Co-Simulation has no states).
+    #[test]
+    fn the_number_of_states_is_asked_in_fmi3_model_exchange_alone() {
+        use State::*;
+        for state in [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            EventMode,
+            ContinuousTimeMode,
+            Terminated,
+            Error,
+        ] {
+            let allowed =
+                |standard, interface| Call::GetNumberOf.allowed_in(state, standard, interface);
+            assert!(
+                allowed(Standard::Fmi3, Interface::ModelExchange),
+                "{state:?}"
+            );
+            assert!(
+                !allowed(Standard::Fmi2, Interface::ModelExchange),
+                "{state:?}"
+            );
+            assert!(
+                !allowed(Standard::Fmi3, Interface::CoSimulation),
+                "{state:?}"
+            );
+        }
+    }
+
     /// FMI 2.0.5's rules for `fmi2SetXXX` ("Definition of Model Variables") for each state, on the combinations the standard names, including
     /// those no table of ours has (a settable `approx` local, a constant): "during
     /// initialization … if initial = exact, or if causality = input"; "before

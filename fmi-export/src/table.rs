@@ -520,6 +520,19 @@ mod tests {
     use crate::Model;
     use crate::test_model::TestModel;
 
+    /// What `fmi2GetInteger` / `fmi3GetInt32` and their kin write: the value of its own
+    /// kind, and 0, NaN, false for another (never asked: the dispatch checks the kind).
+    #[test]
+    fn a_value_gives_what_it_carries_and_a_neutral_value_for_another_kind() {
+        assert_eq!(Value::Integer(7).integer(), 7);
+        assert_eq!(Value::Integer(-3).integer(), -3);
+        assert_eq!(Value::Real(7.0).integer(), 0);
+        assert_eq!(Value::Real(2.5).real(), 2.5);
+        assert!(Value::Boolean(true).real().is_nan());
+        assert!(Value::Boolean(true).boolean());
+        assert!(!Value::Boolean(false).boolean() && !Value::Integer(1).boolean());
+    }
+
     #[test]
     fn range_problems_name_each_parameter_whose_range_means_nothing() {
         let vars = TestModel::variables();

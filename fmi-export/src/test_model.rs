@@ -173,3 +173,12 @@ impl Model for TestModel {
         Ok(())
     }
 }
+
+/// A model without Model Exchange refuses its calls (the trait's defaults).
+#[test]
+fn a_model_without_model_exchange_refuses_its_calls() {
+    let mut m = TestModel::default();
+    let refused = Err("this model has no Model Exchange interface".to_string());
+    assert_eq!(m.derivatives(0.0, &mut []), refused);
+    assert_eq!(m.initialize_model_exchange(0.0), refused);
+}
