@@ -106,7 +106,7 @@ for crate in "${crates[@]}"; do
         exit "$status"
       fi
       python3 scripts/mutants_report.py rejudge "$crate" "$base" "$out-again" \
-        "docs/testing/$crate.md" || unargued=1
+        "docs/testing/$crate.md" "$from" || unargued=1
     elif [ "$status" -ne 0 ]; then
       unargued=1
     fi

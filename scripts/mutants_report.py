@@ -29,7 +29,7 @@ Usage:
     (LIST: the file of `cargo mutants --list -p CRATE` now)
   python3 scripts/mutants_report.py missed OUTCOMES
     (prints a regex of the missed mutants of an outcome list, for cargo mutants --re)
-  python3 scripts/mutants_report.py rejudge CRATE OUTCOMES OUT_DIR REPORT
+  python3 scripts/mutants_report.py rejudge CRATE OUTCOMES OUT_DIR REPORT BASE_COMMIT
     (the outcomes of a --re run of the missed ones replace theirs; the report is rewritten)
 
 A merge keeps a missed mutant's old outcome on an unchanged line, though a new test may
@@ -263,8 +263,8 @@ def main(argv):
         names = sorted(n for n, o in outcomes.items() if o == "missed")
         print("|".join("^" + re.escape(n) + "$" for n in names))
         return 0
-    if len(argv) == 5 and argv[0] == "rejudge":
-        crate, listed, out, path = argv[1:5]
+    if len(argv) == 6 and argv[0] == "rejudge":
+        crate, listed, out, path, base_commit = argv[1:6]
         commit, outcomes = read_outcome_list(listed)
         again = run_outcomes(out)
         stray = sorted(set(again) - set(outcomes))
@@ -272,8 +272,8 @@ def main(argv):
             raise SystemExit(f"{crate}: judged again but not in {listed}: {stray}")
         outcomes.update(again)
         write_outcome_list(listed, commit, outcomes)
-        scope = (f"all mutants, merged (see the outcome list's commit), and the {len(again)} "
-                 f"missed there judged again with --re")
+        scope = (f"all mutants: the run at `{base_commit[:7]}` merged with --in-diff of what "
+                 f"changed since, then the {len(again)} missed judged again with --re")
         return report(crate, outcomes, scope, commit, f"the --re run ended {ended(out)}", path,
                       listed=True)
     print(__doc__, file=sys.stderr)
