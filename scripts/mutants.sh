@@ -24,8 +24,14 @@
 # (git diff -U0), and merges: each mutant on a changed line takes its new outcome, every
 # other its outcome there (scripts/mutants_report.py merge); a mutant it cannot place is
 # an error.
+# --part K/N runs a run of all mutants in N sittings (crane's three hours do not fit in
+# one): the K-th (0-based) of N consecutive slices, on a committed tree, its outcomes in
+# docs/testing/<crate>.parts/K-of-N.tsv (commit them); when all N are there, run on
+# commits with the crate's src of HEAD, they become the crate's report and outcome list
+# as a run of all mutants would (scripts/mutants_report.py parts) and the parts go;
+# until then it says which are left.
 # Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [--shard K/N]
-#                           [--report FILE] [--since-report] [crate ...]
+#                           [--report FILE] [--since-report] [--part K/N] [crate ...]
 #   (default: all four crates; --re: only the mutants whose name matches, e.g. to re-judge
 #   a run's missed ones; --in-diff: only those on the lines a diff changes, e.g. new code;
 #   --shard K/N: the K-th of N interleaved parts, a sample)
@@ -36,13 +42,14 @@ version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
   cargo install --locked cargo-mutants --version "$version"
 fi
-list=() filter=() report= since=false
+list=() filter=() report= since=false part=
 while [ $# -gt 0 ]; do
   case "$1" in
     --list) list=(--list); shift ;;
     --since-report) since=true; shift ;;
     --re|--in-diff|--shard) filter+=("$1" "$2"); shift 2 ;;
     --report) report=$2; shift 2 ;;
+    --part) part=$2; shift 2 ;;
     *) break ;;
   esac
 done
@@ -53,8 +60,12 @@ export MUTANTS_COMMIT
 [ ${#crates[@]} -gt 0 ] || crates=(crane fmi-export fmu-plant fmu-controller)
 # A merged report states HEAD's commit: the tree must be HEAD's (checked once: the reports
 # it writes change the tree).
-if $since && ! git diff --quiet HEAD; then
-  echo "--since-report needs a committed tree: commit first" >&2
+if { $since || [ -n "$part" ]; } && ! git diff --quiet HEAD; then
+  echo "--since-report and --part need a committed tree: commit first" >&2
+  exit 2
+fi
+if [ -n "$part" ] && ! [[ $part =~ ^[0-9]+/[0-9]+$ && ${part%/*} -lt ${part#*/} ]]; then
+  echo "--part K/N: K from 0 to N-1, not $part" >&2
   exit 2
 fi
 
@@ -110,6 +121,30 @@ for crate in "${crates[@]}"; do
     elif [ "$status" -ne 0 ]; then
       unargued=1
     fi
+    continue
+  fi
+  if [ -n "$part" ]; then
+    parts=docs/testing/$crate.parts
+    out=target/mutants/$crate-part
+    rm -rf "$out" && mkdir -p "$out"
+    status=0
+    cargo mutants --no-shuffle -j 2 -p "$crate" --test-package "$tests" -o "$out" \
+      --shard "$part" --sharding slice "${skip[@]}" || status=$?
+    if [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 3 ]; then
+      echo "cargo mutants failed on $crate (exit $status)" >&2
+      exit "$status"
+    fi
+    python3 scripts/mutants_report.py part "$out" "$parts/${part%/*}-of-${part#*/}.tsv"
+    cargo mutants --list -p "$crate" > "$out/list.txt"
+    status=0
+    python3 scripts/mutants_report.py parts "$crate" "$parts" "$out/list.txt" \
+      "docs/testing/$crate.md" "docs/testing/$crate.mutants.tsv" || status=$?
+    case $status in
+      0) rm -r "$parts" ;;
+      1) rm -r "$parts"; unargued=1 ;;
+      3) ;;
+      *) exit "$status" ;;
+    esac
     continue
   fi
   mkdir -p "$out"

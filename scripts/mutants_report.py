@@ -32,9 +32,22 @@ Usage:
   python3 scripts/mutants_report.py rejudge CRATE OUTCOMES OUT_DIR REPORT BASE_COMMIT
     (the outcomes of a --re run of the missed ones replace theirs; the report is rewritten)
 
+  python3 scripts/mutants_report.py part OUT_DIR PART_FILE
+    (the outcomes of one part of a run of all mutants, on a committed tree)
+  python3 scripts/mutants_report.py parts CRATE PARTS_DIR LIST REPORT OUTCOMES
+    (a run of all mutants in parts, scripts/mutants.sh --part K/N: PARTS_DIR holds one
+    outcome list per part, K-of-N.tsv; when all N are there and each was run on a commit
+    whose CRATE/src is HEAD's, they become the crate's report and outcome list; else it
+    says which parts are left and exits 3)
+
 A merge keeps a missed mutant's old outcome on an unchanged line, though a new test may
 kill it now: scripts/mutants.sh --since-report therefore judges the merged list's missed
 mutants again (`missed`, then `rejudge`).
+
+A run in parts is a run of all mutants that several sittings share (crane's takes three
+hours): each part is one slice of cargo-mutants' --shard, run on a committed tree, and
+may be run on a later commit than another as long as the crate's src is the same tree.
+The judge's tests may have grown between parts (as in a merge: only more caught).
 """
 
 import datetime
@@ -96,10 +109,13 @@ def read_outcome_list(path):
     return text[0].removeprefix("# commit ").strip(), outcomes
 
 
-def write_outcome_list(path, commit, outcomes):
+def write_outcome_list(path, commit, outcomes, ended=None):
     body = [f"# commit {commit}",
             "# The outcome of every mutant of the crate on that commit's tree "
-            "(scripts/mutants_report.py)."]
+            "(scripts/mutants_report.py)." if ended is None else
+            "# One part of a run of all the crate's mutants on that commit's tree "
+            "(scripts/mutants.sh --part).",
+            *([f"# ended {ended}"] if ended else [])]
     body += [f"{outcomes[n]}\t{n}" for n in sorted(outcomes, key=position_key)]
     Path(path).write_text("\n".join(body) + "\n")
 
@@ -171,6 +187,59 @@ def merge(base, base_commit, patch, diff_run, now_list):
         else:
             unplaced.append(name)
     return placed, unplaced
+
+
+def ended_part(path):
+    """When a part's run ended (its '# ended' line)."""
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("# ended "):
+            return line.removeprefix("# ended ")
+    raise SystemExit(f"{path}: no '# ended' line")
+
+
+def src_tree(commit, crate, root=ROOT):
+    """The git tree of CRATE/src at `commit`."""
+    return subprocess.run(["git", "rev-parse", f"{commit}:{crate}/src"], cwd=root,
+                          capture_output=True, text=True, check=True).stdout.strip()
+
+
+def assemble(crate, parts_dir, now_list, root=ROOT):
+    """(commits, name -> outcome) of a run in parts, or a message saying what is left."""
+    parts = {}
+    for path in sorted(Path(parts_dir).glob("*-of-*.tsv")):
+        m = re.fullmatch(r"(\d+)-of-(\d+)\.tsv", path.name)
+        if not m:
+            raise SystemExit(f"{path}: a part is named K-of-N.tsv")
+        parts[(int(m.group(1)), int(m.group(2)))] = read_outcome_list(path)
+    counts = {n for _, n in parts}
+    if len(counts) > 1:
+        raise SystemExit(f"{parts_dir}: parts of different splits {sorted(counts)}: keep one")
+    if not parts:
+        return None, f"{crate}: no part has run"
+    n = counts.pop()
+    left = [k for k in range(n) if (k, n) not in parts]
+    if left:
+        return None, (f"{crate}: {n - len(left)} of {n} parts done; left: "
+                      + ", ".join(f"--part {k}/{n}" for k in left))
+    head = src_tree("HEAD", crate, root)
+    stale = [f"{k}/{n} at {c[:7]}" for (k, _), (c, _) in sorted(parts.items())
+             if src_tree(c, crate, root) != head]
+    if stale:
+        raise SystemExit(f"{crate}: parts run on another {crate}/src than HEAD's: "
+                         + ", ".join(stale) + ": run them again")
+    outcomes = {}
+    for (k, _), (_, part) in sorted(parts.items()):
+        twice = set(part) & set(outcomes)
+        if twice:
+            raise SystemExit(f"{crate}: part {k}/{n} repeats mutants of another: {sorted(twice)[:3]}")
+        outcomes.update(part)
+    missing, extra = sorted(set(now_list) - set(outcomes)), sorted(set(outcomes) - set(now_list))
+    if missing or extra:
+        raise SystemExit(f"{crate}: the parts do not cover the mutants of HEAD exactly: "
+                         f"{len(missing)} without an outcome {missing[:3]}, "
+                         f"{len(extra)} not listed now {extra[:3]}")
+    commits = sorted({c for c, _ in parts.values()})
+    return commits, outcomes
 
 
 def report(crate, outcomes, scope, commit, when, path, listed=False):
@@ -276,6 +345,32 @@ def main(argv):
                  f"changed since, then the {len(again)} missed judged again with --re")
         return report(crate, outcomes, scope, commit, f"the --re run ended {ended(out)}", path,
                       listed=True)
+    if len(argv) == 3 and argv[0] == "part":
+        out, path = argv[1:3]
+        commit = os.environ.get("MUTANTS_COMMIT") or head_commit()
+        if "uncommitted" in commit:
+            raise SystemExit("a part of a full run needs a committed tree: commit first")
+        outcomes = run_outcomes(out)
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        write_outcome_list(path, commit, outcomes, ended=ended(out))
+        tally = {o: sum(v == o for v in outcomes.values()) for o in OUTCOMES}
+        print(f"{path}: " + ", ".join(f"{v} {o}" for o, v in tally.items()))
+        return 0
+    if len(argv) == 6 and argv[0] == "parts":
+        crate, parts_dir, now_file, path, outcomes_path = argv[1:6]
+        commits, outcomes = assemble(crate, parts_dir, lines(Path(now_file)))
+        if commits is None:
+            print(outcomes)
+            return 3
+        commit = head_commit()
+        write_outcome_list(outcomes_path, commit, outcomes)
+        at = ", ".join(f"`{c[:7]}`" for c in commits)
+        n = len(list(Path(parts_dir).glob("*-of-*.tsv")))
+        scope = (f"all mutants, in {n} parts run at {at} (each with the {crate}/src of "
+                 f"`{commit[:7]}`)")
+        return report(crate, outcomes, scope, commit, f"the last part ended "
+                      f"{max(ended_part(p) for p in Path(parts_dir).glob('*-of-*.tsv'))}",
+                      path, listed=True)
     print(__doc__, file=sys.stderr)
     return 2
 

@@ -1,10 +1,13 @@
-"""scripts/mutants_report.py merge: a report kept current from an earlier run of all
-mutants and an --in-diff run of what changed since. Each mutant now takes the --in-diff
+"""scripts/mutants_report.py: a report kept current from an earlier run of all mutants
+and an --in-diff run of what changed since (merge: each mutant now takes the --in-diff
 outcome on a changed line, else its earlier one through the patch's unchanged lines; a
-mutant it cannot place stops it."""
+mutant it cannot place stops it), and a run of all mutants in parts (assemble: one run
+when every part ran on the same src and together they cover the mutants exactly)."""
 
 import subprocess
 import sys
+
+import pytest
 
 from conftest import ROOT
 
@@ -74,3 +77,62 @@ def test_an_outcome_list_reads_back_what_was_written(tmp_path):
     assert mutants_report.read_outcome_list(path) == ("0123456789abcdef", outcomes)
     assert path.read_text().splitlines()[2:] == ["missed\ta.rs:2:1: x", "caught\ta.rs:10:5: y",
                                                  "unviable\tb.rs:1:1: z"]
+
+
+def parts_repo(tmp_path):
+    """A repository whose c/src changed once, then only its tests: (the commit before the
+    change, two commits with the same c/src)."""
+    repo = tmp_path / "repo"
+    (repo / "c" / "src").mkdir(parents=True)
+    (repo / "c" / "tests").mkdir()
+    git = lambda *a: subprocess.run(["git", *a], cwd=repo, check=True,  # noqa: E731
+                                    capture_output=True, text=True).stdout.strip()
+    git("init", "-q")
+    commits = []
+    for src, test in (("old", "t"), ("new", "t"), ("new", "t2")):
+        (repo / "c" / "src" / "lib.rs").write_text(src)
+        (repo / "c" / "tests" / "t.rs").write_text(test)
+        git("add", ".")
+        git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", src + test)
+        commits.append(git("rev-parse", "HEAD"))
+    return repo, commits
+
+
+def write_part(parts, k, n, commit, outcomes):
+    mutants_report.write_outcome_list(parts / f"{k}-of-{n}.tsv", commit, outcomes,
+                                      ended=f"2026-12-18 0{k}:00 UTC")
+
+
+def test_a_run_in_parts_becomes_one_when_every_part_ran_on_the_same_src(tmp_path):
+    repo, (_, first, second) = parts_repo(tmp_path)
+    parts = tmp_path / "parts"
+    parts.mkdir()
+    names = [f"c/src/lib.rs:{i}:1: replace f{i} with ()" for i in range(1, 7)]
+    write_part(parts, 0, 2, first, {n: "caught" for n in names[:3]})
+    commits, message = mutants_report.assemble("c", parts, names, root=repo)
+    assert commits is None and message == "c: 1 of 2 parts done; left: --part 1/2"
+    # The second part ran after a commit that changed only the tests: still one run.
+    write_part(parts, 1, 2, second, {names[3]: "missed", names[4]: "caught",
+                                     names[5]: "unviable"})
+    commits, outcomes = mutants_report.assemble("c", parts, names, root=repo)
+    assert commits == sorted([first, second])
+    assert outcomes == {**{n: "caught" for n in names[:3]}, names[3]: "missed",
+                        names[4]: "caught", names[5]: "unviable"}
+    assert mutants_report.ended_part(parts / "1-of-2.tsv") == "2026-12-18 01:00 UTC"
+
+
+def test_a_part_on_another_src_or_a_gap_in_the_mutants_stops_the_assembly(tmp_path):
+    repo, (before, first, _) = parts_repo(tmp_path)
+    parts = tmp_path / "parts"
+    parts.mkdir()
+    names = [f"c/src/lib.rs:{i}:1: replace f{i} with ()" for i in range(1, 5)]
+    write_part(parts, 0, 2, before, {n: "caught" for n in names[:2]})
+    write_part(parts, 1, 2, first, {n: "caught" for n in names[2:]})
+    with pytest.raises(SystemExit, match=f"parts run on another c/src than HEAD's: 0/2 at {before[:7]}"):
+        mutants_report.assemble("c", parts, names, root=repo)
+    write_part(parts, 0, 2, first, {names[0]: "caught"})
+    with pytest.raises(SystemExit, match=r"1 without an outcome \['c/src/lib.rs:2:1"):
+        mutants_report.assemble("c", parts, names, root=repo)
+    write_part(parts, 0, 3, first, {names[1]: "caught"})
+    with pytest.raises(SystemExit, match=r"parts of different splits \[2, 3\]"):
+        mutants_report.assemble("c", parts, names, root=repo)
