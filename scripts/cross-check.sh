@@ -15,5 +15,6 @@ cd "$(dirname "$0")/.."
 PY=$(scripts/python-env.sh tests)
 cargo run --quiet --release -p crane --bin reference -- target/reference
 . scripts/tools-profile.sh
-cargo build --quiet --profile "$tools_profile" -p crane-fmu-tests --bin run-fmu
+# --workspace: the features cargo test built it with (scripts/valgrind.sh).
+cargo build --quiet --profile "$tools_profile" --workspace --bin run-fmu
 "$PY" tests/python/cross_check.py target/cross-check "$tools_dir"/run-fmu "$@"

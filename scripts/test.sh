@@ -120,14 +120,18 @@ step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
 
 step "HIL latency, briefly (10^4 steps through both FMUs' C ABI; cargo test's build: scripts/bench.sh measures in release)"
-cargo run --quiet -p crane-fmu-tests --bin hil-latency -- --steps 10000
+# Built with --workspace, as cargo test built it: `cargo run -p crane-fmu-tests` resolves
+# that package's own features and rebuilt the tree under them (25 s of a cold run).
+cargo build --quiet --workspace --bin hil-latency
+target/debug/hil-latency --steps 10000
 
 step "the benchmarks: built, and each criterion benchmark run once (scripts/bench.sh measures)"
 # In the test profile, on cargo test's artifacts (a release build of the benchmarks took
-# 4.4 min of a cold run here; scripts/bench.sh builds them so). link_flavour compares
-# with a host-linked build that only scripts/bench.sh packs: built, not run.
-cargo build --workspace --benches
-cargo test -p crane --bench closed_loop -p crane-fmu-tests --bench fmi_overhead --bench fmi3_overhead --bench c_floor
+# 4.4 min of a cold run here; scripts/bench.sh builds them so), and with --workspace, the
+# features cargo test built with (a -p selection rebuilt the tree: 12 s). link_flavour
+# compares with a host-linked build that only scripts/bench.sh packs: built, not run.
+cargo test --workspace --benches --no-run
+cargo test --workspace --bench closed_loop --bench fmi_overhead --bench fmi3_overhead --bench c_floor
 
 step "instruction budgets of the hot calls (callgrind; more than 3 % over a budget fails)"
 scripts/instructions.sh | tee -a "$log"
