@@ -15,6 +15,5 @@ cd "$(dirname "$0")/.."
 PY=$(scripts/python-env.sh tests)
 cargo run --quiet --release -p crane --bin reference -- target/reference
 . scripts/tools-profile.sh
-# --workspace: the features cargo test built it with (scripts/valgrind.sh).
-cargo build --quiet --profile "$tools_profile" --workspace --bin run-fmu
+build_tools run-fmu
 "$PY" tests/python/cross_check.py target/cross-check "$tools_dir"/run-fmu "$@"

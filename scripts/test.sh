@@ -120,10 +120,11 @@ step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
 
 step "HIL latency, briefly (10^4 steps through both FMUs' C ABI; cargo test's build: scripts/bench.sh measures in release)"
-# Built with --workspace, as cargo test built it: `cargo run -p crane-fmu-tests` resolves
-# that package's own features and rebuilt the tree under them (25 s of a cold run).
-cargo build --quiet --workspace --bin hil-latency
-target/debug/hil-latency --steps 10000
+# As cargo test built it (scripts/tools-profile.sh: `cargo run` rebuilt the tree under
+# other features, 25 s of a cold run).
+. scripts/tools-profile.sh
+build_tools hil-latency
+"$tools_dir"/hil-latency --steps 10000
 
 step "the benchmarks: built, and each criterion benchmark run once (scripts/bench.sh measures)"
 # In the test profile, on cargo test's artifacts (a release build of the benchmarks took

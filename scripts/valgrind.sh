@@ -22,9 +22,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
 fi
 . scripts/tools-profile.sh
-# --workspace: the features cargo test built them with (a -p selection resolves its own
-# and rebuilds the tree under them: 25 s of a cold run).
-cargo build --quiet --profile "$tools_profile" --workspace --bin leak-cycles --bin fuzz-calls --bin fuzz3-calls
+build_tools leak-cycles fuzz-calls fuzz3-calls
 
 memcheck() {
   local name=$1; shift
