@@ -16,7 +16,7 @@ esac
 # included); `cargo build --bin` resolves features without them and rebuilt the tree
 # under its own: 25-47 s of a cold run here. When cargo test has run, this is a no-op.
 build_tools() {
-  local bins=()
+  local bins=() bin
   for bin in "$@"; do bins+=(--bin "$bin"); done
   case $tools_profile in
     release) cargo build --quiet --release -p crane-fmu-tests "${bins[@]}" ;;
