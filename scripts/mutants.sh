@@ -30,6 +30,11 @@
 # commits with the crate's src of HEAD, they become the crate's report and outcome list
 # as a run of all mutants would (scripts/mutants_report.py parts) and the parts go;
 # until then it says which are left.
+# Before the mutants of a crate, its judge runs once on the unmutated tree and must pass:
+# cargo-mutants' own baseline tests only the mutated package, so a model crate's test that
+# failed or did not build would make every mutant caught or unviable. The judges need
+# libclang-dev (the fmi importer's bindgen) and libxml2-utils' xmllint (the golden XML's
+# schema check), installed from Debian if missing.
 # Usage: scripts/mutants.sh [--list] [--re REGEX] [--in-diff FILE] [--shard K/N]
 #                           [--report FILE] [--since-report] [--part K/N] [crate ...]
 #   (default: all four crates; --re: only the mutants whose name matches, e.g. to re-judge
@@ -85,6 +90,21 @@ for crate in "${crates[@]}"; do
     continue
   fi
   out=target/mutants/$crate
+  missing=()
+  for pkg in libclang-dev libxml2-utils; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+  mkdir -p target/mutants
+  IFS=, read -ra judges <<< "$tests"
+  if ! cargo test "${judges[@]/#/--package=}" "${skip[@]:1}" > "$out-judge.log" 2>&1; then
+    echo "$crate's judge ($tests) fails on the unmutated tree, so no mutant could be judged:" \
+      "see $out-judge.log" >&2
+    exit 2
+  fi
   if $since; then
     base=docs/testing/$crate.mutants.tsv
     [ -f "$base" ] || { echo "$base is missing: run scripts/mutants.sh $crate (all mutants) first" >&2; exit 2; }
