@@ -103,6 +103,15 @@ mod tests {
     }
 
     #[test]
+    fn a_sample_on_the_band_edge_is_settled() {
+        // |x − P_d| ≤ band·|P_d| is inside: with P_d = 4 and a 25 % band the edge is
+        // 1 m exactly (binary-exact), so x = 5 from t = 1 on has settled at t = 1.
+        let t = [0.0, 1.0, 2.0];
+        let m = evaluate(&t, &[0.0, 5.0, 5.0], &[0.0; 3], 4.0, 0.25).unwrap();
+        assert_eq!(m.settling_time, Some(1.0));
+    }
+
+    #[test]
     fn bad_input_is_refused() {
         assert!(evaluate(&[], &[], &[], 3.0, 0.02).is_err());
         assert!(evaluate(&[0.0], &[0.0, 1.0], &[0.0], 3.0, 0.02).is_err());

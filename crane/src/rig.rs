@@ -721,6 +721,38 @@ mod tests {
     }
 
     #[test]
+    fn dead_time_lines_are_equal_when_their_commands_in_flight_are() {
+        // The same command, one of them half delivered: the same len and live
+        // commands, another `used`, so not the same line.
+        let fresh = DeadTime::new(1.0);
+        let mut half = DeadTime::new(1.0);
+        half.deliver(0.5, |_, _| ());
+        assert_eq!(
+            (half.len, half.live().collect::<Vec<_>>()),
+            (1, vec![(0.0, 1.0)])
+        );
+        assert_ne!(fresh, half);
+        // Another command in flight, or one more of them.
+        let mut other = DeadTime::new(1.0);
+        other.restore(&mut [1.0, 0.0, 2.0, 1.0].iter()).unwrap();
+        assert_ne!(fresh, other);
+        let mut longer = DeadTime::new(1.0);
+        longer.push(0.0, 1.0).unwrap();
+        assert_ne!(fresh, longer);
+        // What a free slot still holds does not count: a line that has moved on (its
+        // old front left behind in the ring) equals its restored copy.
+        let mut moved = DeadTime::new(1.0);
+        moved.push(2.0, 1.0).unwrap();
+        moved.deliver(1.0, |_, _| ());
+        let mut words = Vec::new();
+        moved.save(&mut words);
+        let mut copy = DeadTime::new(3.0);
+        copy.restore(&mut words.iter()).unwrap();
+        assert_ne!((moved.head, moved.ring[0]), (copy.head, copy.ring[0]));
+        assert_eq!(moved, copy);
+    }
+
+    #[test]
     fn the_drive_lags_saturates_and_slews() {
         // Lag: after one time constant 1 − 1/e of a step, its mean over that time 1/e.
         let mut d = Drive::new(DriveParams {

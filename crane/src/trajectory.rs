@@ -332,9 +332,13 @@ mod tests {
             0.0,
             "T_w = 0 is the pure integral"
         );
-        // With the wash-out in force, the reference's rate is θ − I/T_w.
+        // With the wash-out in force, the reference's rate is θ − I/T_w and its
+        // acceleration θ̇ − (θ − I/T_w)/T_w (T_w = 2 s, k_θ = 3.5, I = 0.5, θ = 0.1,
+        // θ̇ = −0.2: 3.5·(−0.2 + 0.15/2) = −0.4375 m/s²).
         let r = tr.reference(on, 0.5, 0.1, -0.2);
         assert!((r.v - tr.smooth(on).v - 3.5 * (0.1 - 0.5 / 2.0)).abs() < 1e-15);
+        assert!((r.a - tr.smooth(on).a - -0.4375).abs() < 1e-15, "{r:?}");
+        assert!((r.x - tr.smooth(on).x - 3.5 * 0.5).abs() < 1e-15, "{r:?}");
     }
 
     /// The module's definition of "over", written out here: past the midpoint,

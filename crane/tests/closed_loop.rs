@@ -219,6 +219,16 @@ fn every_method_and_case_runs_to_the_end_with_finite_samples() {
                         .all(|(k, &t)| t == k as f64 * 1e-3)
                 );
                 assert_eq!(o.trace.t.len(), 20_001);
+                // The trace is allocated once, at its length: a long run's memory is its
+                // samples, not the up to twice as much of a vector grown while stepping.
+                assert_eq!(
+                    (
+                        o.trace.t.capacity(),
+                        o.trace.plant.capacity(),
+                        o.trace.control.capacity()
+                    ),
+                    (20_001, 20_001, 20_000)
+                );
                 assert!(
                     o.trace
                         .control

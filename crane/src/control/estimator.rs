@@ -337,6 +337,60 @@ mod tests {
         }
     }
 
+    /// The filter is the module's equations: the same samples through those equations
+    /// written with nalgebra's matrices, from the documented start `s = (z, 0, 0)`,
+    /// `P = diag(r, 0, 0)`. A step `h ≠ 1` (so `h²/2` is not `h/2`) and three updates,
+    /// so that `Φ`'s and `Q`'s every entry reaches the state.
+    #[test]
+    fn the_kalman_axis_is_the_documented_filter() {
+        use nalgebra::{Matrix3, RowVector3, Vector3};
+        let (h, q, r): (f64, f64, f64) = (0.5, 2.0, 0.25);
+        let zs = [0.1, 0.4, 0.35, 0.9];
+        let phi = Matrix3::new(1.0, h, h * h / 2.0, 0.0, 1.0, h, 0.0, 0.0, 1.0);
+        let (h2, h3, h4, h5) = (h.powi(2), h.powi(3), h.powi(4), h.powi(5));
+        #[rustfmt::skip]
+        let qm = q * Matrix3::new(
+            h5 / 20.0, h4 / 8.0, h3 / 6.0,
+            h4 / 8.0, h3 / 3.0, h2 / 2.0,
+            h3 / 6.0, h2 / 2.0, h,
+        );
+        let hm = RowVector3::new(1.0, 0.0, 0.0);
+        let (mut s, mut pm) = (
+            Vector3::new(zs[0], 0.0, 0.0),
+            Matrix3::from_diagonal(&Vector3::new(r, 0.0, 0.0)),
+        );
+        let mut axis = KalmanAxis::start(zs[0], r);
+        for &z in &zs[1..] {
+            let (s_pred, p_pred) = (phi * s, phi * pm * phi.transpose() + qm);
+            let k = p_pred * hm.transpose() / ((hm * p_pred * hm.transpose())[0] + r);
+            s = s_pred + k * (z - (hm * s_pred)[0]);
+            pm = (Matrix3::identity() - k * hm) * p_pred;
+            axis.update(z, h, q, r);
+            for i in 0..3 {
+                assert!((axis.s[i] - s[i]).abs() < 1e-12, "s: {:?} {s}", axis.s);
+                for j in 0..3 {
+                    assert!(
+                        (axis.p[i][j] - pm[(i, j)]).abs() < 1e-12,
+                        "P: {:?} {pm}",
+                        axis.p
+                    );
+                }
+            }
+        }
+    }
+
+    /// Levant's differentiator starts at its first sample at rest, `z = (f₀, 0, 0)`: a
+    /// resting input then leaves it there exactly (every error is 0, so is every
+    /// correction), where a start at 0 would move it.
+    #[test]
+    fn levant_starts_at_rest_on_its_first_sample() {
+        let mut axis = LevantAxis::start(0.7);
+        for _ in 0..5 {
+            axis.update(0.7, 1e-3, 20.0);
+        }
+        assert_eq!(axis.z, [0.7, 0.0, 0.0]);
+    }
+
     #[test]
     fn measured_velocities_pass_through_and_estimators_ignore_them() {
         let y = Measurement {
