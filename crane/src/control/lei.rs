@@ -261,6 +261,43 @@ mod tests {
         }
     }
 
+    /// At rest on the target `s = 0` exactly: the super-twisting term `k1 |s|^½ sgn(s)`
+    /// is 0 (not 0/0), and so is the force.
+    #[test]
+    fn at_rest_on_the_target_the_force_is_zero() {
+        for reading in [LeiReading::GainsOnCart, LeiReading::GainsOnChi] {
+            let mut law = Lei::new(LeiParams {
+                reading,
+                ..LeiParams::PAPER
+            })
+            .unwrap();
+            let y = Measurement {
+                x: 3.0,
+                ..Measurement::default()
+            };
+            let out = law.sample(0.0, &y).unwrap();
+            assert_eq!((out.force, out.s), (0.0, 0.0), "{reading:?}");
+        }
+    }
+
+    #[test]
+    fn bad_gains_are_refused_by_name() {
+        let name = |p: LeiParams| match Lei::new(p) {
+            Err(Error::Parameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let p = LeiParams::PAPER;
+        assert_eq!(name(LeiParams { k1: -1.0, ..p }), "k1");
+        assert_eq!(name(LeiParams { k_p: 0.0, ..p }), "k_p");
+        assert_eq!(
+            name(LeiParams {
+                alpha2: f64::NAN,
+                ..p
+            }),
+            "alpha2"
+        );
+    }
+
     #[test]
     fn alpha1_weighs_the_cart_terms_in_both_readings() {
         // At A with α1 = 2: x − P_d = −2, ẋ = 0.5, swing 0, swing rate 0.768.

@@ -470,6 +470,22 @@ mod tests {
         assert_eq!(forces(TdeSmcParams { tau_n: 0.0, ..p }), raw);
     }
 
+    /// With `τ_N = 0` (the paper's law) eq. (8) keeps one interval of memory and no filter
+    /// state: after an estimate of 1e17 N the next one is the next sample's own
+    /// `F_applied − Λ ẍ`, exactly. (A filter step at τ_N = 0, `n + dt/dt · (n̂ − n)`, would
+    /// give 1e17 + (1 − 1e17) = 0.)
+    #[test]
+    fn without_its_filter_the_estimate_keeps_one_interval_only() {
+        let mut law = TdeSmc::new(TdeSmcParams::PAPER).unwrap();
+        let y = |f_applied| Measurement {
+            f_applied,
+            ..Measurement::default()
+        };
+        law.sample(0.0, &y(0.0)).unwrap();
+        assert_eq!(law.sample(1e-3, &y(1e17)).unwrap().n_hat, 1e17);
+        assert_eq!(law.sample(2e-3, &y(1.0)).unwrap().n_hat, 1.0);
+    }
+
     #[test]
     fn estimate_pairs_the_acceleration_with_the_chosen_force() {
         let p = TdeSmcParams::PAPER;
