@@ -339,10 +339,13 @@ def main(argv):
         stray = sorted(set(again) - set(outcomes))
         if stray:
             raise SystemExit(f"{crate}: judged again but not in {listed}: {stray}")
+        was_missed = sum(1 for n in again if outcomes[n] == "missed")
+        others = (f" (and {len(again) - was_missed} caught ones whose names --re also "
+                  f"matched)" if len(again) > was_missed else "")
         outcomes.update(again)
         write_outcome_list(listed, commit, outcomes)
         scope = (f"all mutants: the run at `{base_commit[:7]}` merged with --in-diff of what "
-                 f"changed since, then the {len(again)} missed judged again with --re")
+                 f"changed since, then the {was_missed} missed judged again with --re{others}")
         return report(crate, outcomes, scope, commit, f"the --re run ended {ended(out)}", path,
                       listed=True)
     if len(argv) == 3 and argv[0] == "part":
