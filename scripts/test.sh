@@ -8,7 +8,8 @@
 # built and each criterion benchmark run once, the instruction budgets of the FMUs' hot
 # calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and aarch64
 # Linux and run under wine and qemu-aarch64 against this machine's
-# (scripts/check-platforms.sh), the release with five platforms (scripts/release.sh
+# (scripts/check-platforms.sh), the source-code FMUs built from their descriptions and
+# run against the native libraries (scripts/check-sources.sh), the release with five platforms (scripts/release.sh
 # target/dist, checked by tests/python/test_release.py), the packages packed from a
 # second checkout path byte for byte (scripts/check-reproducible.sh), valgrind
 # memcheck over both FMUs
@@ -114,7 +115,7 @@ step "the documentation in a real browser: both FMUs' pages and the main job's r
 scripts/check-docs.sh target/main-job
 
 log=$(mktemp)
-trap 'rm -f "$log" "$venv_log" "$venv_log.out"' EXIT
+trap 'rm -f "$log" "$log.sources" "$venv_log" "$venv_log.out"' EXIT
 
 step "cargo test"
 cargo test --workspace 2>&1 | tee "$log"
@@ -139,6 +140,10 @@ scripts/instructions.sh | tee -a "$log"
 
 step "Windows x64 and aarch64 Linux: the FMUs built for them and run under wine and qemu against this machine's (scripts/check-platforms.sh)"
 scripts/check-platforms.sh | tee -a "$log"
+
+step "the source-code FMUs: built from their descriptions with gcc and clang, for x86-64 and armv7, linked into one executable, run against the native libraries (scripts/check-sources.sh)"
+scripts/check-sources.sh | tee "$log.sources"
+tail -n 1 "$log.sources" >> "$log"
 
 step "the release: FMUs with five platforms' binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
 scripts/release.sh target/dist
@@ -167,6 +172,6 @@ step "done"
 # `set -o pipefail` has already stopped the script if a suite failed.
 awk '/^test result:/ { p += $4; f += $6 }
      /^[0-9]+ passed/ { p += $1 }
-     /^(instruction budgets|platform .*): [0-9]+ passed, [0-9]+ failed$/ {
+     /^(instruction budgets|platform .*|source FMUs): [0-9]+ passed, [0-9]+ failed$/ {
        n = split($0, w, " "); p += w[n - 3]; f += w[n - 1] }
      END { printf "\ntests: %d passed, %d failed\n", p, f }' "$log"

@@ -171,9 +171,14 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// Silences this library's panic hook (its own copy of std in the `cdylib`): a panic
 /// is reported through the host's logger by [`guard`], never printed to stderr. (A Rust
 /// test that links a model crate's `rlib` shares the hook and may restore it.)
+/// In the source-code FMU's module a panic traps instead (`panic = "abort"`), and its
+/// hook, which logs the message first, is the module's logger's (`wasm.rs`).
 fn silence_panics() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));
+    #[cfg(not(target_family = "wasm"))]
+    {
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));
+    }
 }
 
 /// The one guard around every call on an instance.

@@ -152,6 +152,7 @@ pub unsafe fn instantiate<M: Model>(
 
 /// The host's `fmi2CallbackLogger` with its `componentEnvironment`, as the shared layer
 /// calls it.
+#[cfg(not(target_family = "wasm"))]
 fn logger_of(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment) -> Logger {
     Logger::new(move |name, status, category, message| {
         // SAFETY: the logger was checked non-null at instantiation and the host keeps it
@@ -168,6 +169,13 @@ fn logger_of(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment) 
             );
         }
     })
+}
+
+/// In the source-code FMU's module the pointer is the shim's placeholder, and the
+/// module logs through the shim.
+#[cfg(target_family = "wasm")]
+fn logger_of(_: Fmi2CallbackLogger, _: Fmi2ComponentEnvironment) -> Logger {
+    crate::wasm::logger()
 }
 
 /// `fmi2SetupExperiment`'s arguments as an [`Experiment`].

@@ -92,7 +92,13 @@ pub unsafe fn instantiate<M: Model>(
 
 /// The host's `fmi3LogMessageCallback` (NULL: no logging) with its
 /// `instanceEnvironment`, as the shared layer calls it.
+/// In the source-code FMU's module the pointer is the shim's placeholder, and the
+/// module logs through the shim ([`crate::wasm::logger`]).
 fn logger_of(log: Option<Fmi3LogMessageCallback>, environment: Fmi3InstanceEnvironment) -> Logger {
+    #[cfg(target_family = "wasm")]
+    if log.is_some() {
+        return crate::wasm::logger();
+    }
     Logger::new(move |_name, status, category, message| {
         if let Some(log) = log {
             // SAFETY: the host keeps the callback valid as long as the instance (FMI 3.0

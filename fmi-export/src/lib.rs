@@ -33,6 +33,8 @@ pub mod state;
 pub mod table;
 #[cfg(test)]
 mod test_model;
+#[cfg(target_family = "wasm")]
+pub mod wasm;
 
 use instance::ContinuousState;
 use table::{ModelInfo, ParameterSet, Variable};

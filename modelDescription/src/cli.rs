@@ -13,7 +13,9 @@ use std::path::Path;
 /// packs a library that meets the portable floor ([`elf`]) as an FMI 2.0 FMU, with `--fmi3`
 /// first as an FMI 3.0 one (`--xml` too); `--any-glibc <library.so>
 /// <out.fmu>` packs one linked against this host's glibc (the benchmarks' comparison
-/// build only); `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
+/// build only); `--sources <module dir>` adds `sources/`, the source-code FMU
+/// ([`crate::source_fmu`], from `scripts/build-sources.sh`'s module), and
+/// `--write-sources <module dir> <dir>` writes that folder alone; `--xml <out.xml>` writes the XML alone; `--ssv <name> <out.ssv>` the
 /// parameter set `name` of [`Model::PARAMETER_SETS`] ([`ssv`]); `--ssv-with <name>
 /// <description> <out.ssv> NAME=VALUE...` a set of the values given ([`ssv::assigned`]:
 /// each checked against the table, as a master would set it); `--check <file.fmu>` fails unless the `.fmu` was packed from
@@ -52,6 +54,9 @@ pub fn cli<M: Model>(model_dir: &str) {
                 })
         }
         [flag, fmu] if flag == "--check" => sources::check_current(Path::new(fmu), model_dir),
+        [flag, module, dir] if flag == "--write-sources" => {
+            write_sources::<M>(standard, module, dir)
+        }
         [flag, dir] if flag == "--docs" => page::documentation::<M>(model_dir).and_then(|docs| {
             let dir = Path::new(dir);
             write_file(&dir.join("documentation/index.html"), docs.html.as_bytes())?;
@@ -62,10 +67,10 @@ pub fn cli<M: Model>(model_dir: &str) {
             pack_command::<M>(standard, flags, library, out, model_dir)
         }
         _ => Err(
-            "usage: [--fmi3] [--any-glibc] [--binary <platform>=<library>]... <library.so> \
+            "usage: [--fmi3] [--any-glibc] [--sources <module dir>] [--binary <platform>=<library>]... <library.so> \
                   <out.fmu> | [--fmi3] --xml <out.xml> | --ssv <name> <out.ssv> | \
                   --ssv-with <name> <description> <out.ssv> NAME=VALUE... | \
-                  --check <file.fmu> | --docs <dir>"
+                  --check <file.fmu> | --docs <dir> | [--fmi3] --write-sources <module dir> <dir>"
                 .into(),
         ),
     };
@@ -73,6 +78,17 @@ pub fn cli<M: Model>(model_dir: &str) {
         eprintln!("{e}");
         std::process::exit(1);
     }
+}
+
+/// `[--fmi3] --write-sources <module dir> <dir>`: the FMU's `sources/` alone, into `dir`.
+fn write_sources<M: Model>(standard: Standard, module: &str, dir: &str) -> Result<(), String> {
+    let id = M::INFO.model_identifier;
+    let module = crate::source_fmu::Module::read(Path::new(module), id)?;
+    for (name, bytes) in crate::source_fmu::files(standard, id, &module)? {
+        let name = name.strip_prefix("sources/").unwrap_or(&name);
+        write_file(&Path::new(dir).join(name), &bytes)?;
+    }
+    Ok(())
 }
 
 /// `[--any-glibc] [--binary <platform>=<library>]... <library.so> <out.fmu>`.
@@ -84,11 +100,17 @@ fn pack_command<M: Model>(
     model_dir: &Path,
 ) -> Result<(), String> {
     let mut any_glibc = false;
+    let mut module = None;
     let mut others: Vec<(Platform, &Path)> = Vec::new();
     let mut flags = flags.iter();
     while let Some(flag) = flags.next() {
         match flag.as_str() {
             "--any-glibc" => any_glibc = true,
+            "--sources" => {
+                let dir = flags.next().ok_or("--sources needs <module dir>")?;
+                let id = M::INFO.model_identifier;
+                module = Some(crate::source_fmu::Module::read(Path::new(dir), id)?);
+            }
             "--binary" => {
                 let spec = flags.next().ok_or("--binary needs <platform>=<library>")?;
                 let (platform, path) = spec
@@ -106,5 +128,6 @@ fn pack_command<M: Model>(
         Path::new(out),
         model_dir,
         any_glibc,
+        module.as_ref(),
     )
 }

@@ -46,11 +46,43 @@ pub fn render<M: Model>() -> Result<String, String> {
 
 /// `modelDescription.xml` of model `M` for `standard`.
 pub fn render_for<M: Model>(standard: Standard) -> Result<String, String> {
+    render_with_sources::<M>(standard, &[])
+}
+
+/// [`render_for`] of a source-code FMU: FMI 2.0 lists `source_files` (in `sources/`) in
+/// `<SourceFiles>` of each interface; FMI 3.0 has them in `sources/buildDescription.xml`
+/// instead ([`crate::source_fmu`]), and its XML is unchanged.
+pub fn render_with_sources<M: Model>(
+    standard: Standard,
+    source_files: &[String],
+) -> Result<String, String> {
     let variables = M::variables();
     fmi_export::table::validate_table(variables)?;
     let units = units_of(variables)?;
     let states = continuous_states::<M>()?;
-    write_xml::<M>(standard, &units, &states).map_err(|e| format!("cannot write XML: {e}"))
+    write_xml::<M>(standard, &units, &states, source_files)
+        .map_err(|e| format!("cannot write XML: {e}"))
+}
+
+/// `<ModelExchange>` / `<CoSimulation>`, with FMI 2.0's `<SourceFiles>` of a source-code
+/// FMU.
+fn interface(
+    x: &mut Xml,
+    name: &str,
+    attributes: &[(&str, &str)],
+    v3: bool,
+    source_files: &[String],
+) -> std::io::Result<()> {
+    if v3 || source_files.is_empty() {
+        return x.empty(name, attributes);
+    }
+    x.open(name, attributes)?;
+    x.open("SourceFiles", &[])?;
+    for file in source_files {
+        x.empty("File", &[("name", file)])?;
+    }
+    x.close("SourceFiles")?;
+    x.close(name)
 }
 
 /// FMI 3.0's independent variable, which the tables have not (FMI 2.0 declares none).
@@ -149,6 +181,7 @@ fn write_xml<M: Model>(
     standard: Standard,
     units: &[&Unit],
     states: &[(usize, usize)],
+    source_files: &[String],
 ) -> std::io::Result<String> {
     let info = M::INFO;
     let variables = M::variables();
@@ -194,11 +227,11 @@ fn write_xml<M: Model>(
         } else {
             ("completedIntegratorStepNotNeeded", "true")
         });
-        x.empty("ModelExchange", &me)?;
+        interface(&mut x, "ModelExchange", &me, v3, source_files)?;
     }
     let mut cs = common;
     cs.insert(1, ("canHandleVariableCommunicationStepSize", "true"));
-    x.empty("CoSimulation", &cs)?;
+    interface(&mut x, "CoSimulation", &cs, v3, source_files)?;
 
     x.open("UnitDefinitions", &[])?;
     for unit in units {

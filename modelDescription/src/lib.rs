@@ -28,6 +28,7 @@ pub mod cli;
 pub mod description;
 pub mod pack;
 pub mod page;
+pub mod source_fmu;
 pub mod ssv;
 mod variable;
 mod xml;

@@ -32,12 +32,27 @@ static void *library_symbol(void *h, const char *name) {
   return (void *)GetProcAddress((HMODULE)h, name);
 }
 static const char *library_error(void) { return "LoadLibraryA failed"; }
+#elif defined(CRANE_STATIC_FMUS)
+/* Built with the FMUs' sources compiled in, each under FMI2_FUNCTION_PREFIX=<id>_, the
+ * way a PLC or HIL build links its models: tests/c-host/static.c maps a library's path
+ * to its FMU and a name to its prefixed function (scripts/check-sources.sh). */
+#define PLATFORM "linux64"
+#define SUFFIX ".so"
+void *crane_static_open(const char *path);
+void *crane_static_symbol(void *fmu, const char *name);
+static void *open_library(const char *path) { return crane_static_open(path); }
+static void *library_symbol(void *h, const char *name) { return crane_static_symbol(h, name); }
+static const char *library_error(void) { return "not one of the FMUs linked in"; }
 #else
 #include <dlfcn.h>
 #if defined(__aarch64__)
 /* Built by zig cc for aarch64-linux-gnu (run under qemu-aarch64): FMI 2.0.5 §2.3 takes
  * FMI 3.0's platform tuple for platforms other than 32/64-bit x86. */
 #define PLATFORM "aarch64-linux"
+#elif defined(__arm__)
+/* Built for armv7 hard-float (run under qemu-arm): the source-code FMU's library, in
+ * FMI 3.0's aarch32-linux (docs/portability.md says why FMI 2.0 takes it too). */
+#define PLATFORM "aarch32-linux"
 #else
 #define PLATFORM "linux64"
 #endif

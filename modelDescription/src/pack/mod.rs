@@ -7,8 +7,9 @@ pub mod sources;
 use archive::zip_bytes;
 
 use crate::binary::{self, Platform};
-use crate::description::render_for;
+use crate::description::render_with_sources;
 use crate::page;
+use crate::source_fmu::{self, Module};
 use fmi_export::Model;
 use fmi_export::instance::Standard;
 use std::path::Path;
@@ -53,6 +54,7 @@ pub fn pack_ssp(out: &Path, files: &[&Path]) -> Result<(), String> {
 /// Packs `library` (the built shared library of `M` for this machine, x86-64 Linux,
 /// whose crate is at `model_dir`) and the libraries `others` built for other platforms
 /// into the `.fmu` at `out` ([`fmu_bytes_for`]).
+#[allow(clippy::too_many_arguments)]
 pub fn pack<M: Model>(
     standard: Standard,
     library: &Path,
@@ -60,6 +62,7 @@ pub fn pack<M: Model>(
     out: &Path,
     model_dir: &Path,
     any_glibc: bool,
+    module: Option<&Module>,
 ) -> Result<(), String> {
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
     let mut binaries = vec![(Platform::LinuxX64, read(library)?)];
@@ -75,7 +78,7 @@ pub fn pack<M: Model>(
     }
     let binaries: Vec<(Platform, &[u8])> =
         binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();
-    let bytes = fmu_bytes_for::<M>(standard, &binaries, model_dir, any_glibc)
+    let bytes = fmu_bytes_with::<M>(standard, &binaries, model_dir, any_glibc, module)
         .map_err(|e| format!("{}: {e}", library.display()))?;
     write_file(out, &bytes)
 }
@@ -108,14 +111,34 @@ pub fn fmu_bytes_for<M: Model>(
     model_dir: &Path,
     any_glibc: bool,
 ) -> Result<Vec<u8>, String> {
+    fmu_bytes_with::<M>(standard, binaries, model_dir, any_glibc, None)
+}
+
+/// [`fmu_bytes_for`], and with `module` a source-code FMU too: its `sources/`
+/// ([`source_fmu::files`]) and, under FMI 2.0, `<SourceFiles>`.
+pub fn fmu_bytes_with<M: Model>(
+    standard: Standard,
+    binaries: &[(Platform, &[u8])],
+    model_dir: &Path,
+    any_glibc: bool,
+    module: Option<&Module>,
+) -> Result<Vec<u8>, String> {
     for (platform, bytes) in binaries {
         binary::check(*platform, bytes, any_glibc)?;
     }
-    let xml = render_for::<M>(standard)?;
+    let id = M::INFO.model_identifier;
+    let source_entries = match module {
+        Some(module) => source_fmu::files(standard, id, module)?,
+        None => Vec::new(),
+    };
+    let source_files = match module {
+        Some(_) => source_fmu::compiled_files(standard, id),
+        None => Vec::new(),
+    };
+    let xml = render_with_sources::<M>(standard, &source_files)?;
     let docs = page::documentation::<M>(model_dir)?;
     let license = page::license_text();
     let built_from = sources::digest(model_dir)?;
-    let id = M::INFO.model_identifier;
     let mut binaries = binaries.to_vec();
     binaries.sort_by_key(|(platform, _)| *platform);
     let names: Vec<String> = binaries
@@ -137,5 +160,10 @@ pub fn fmu_bytes_for<M: Model>(
         ("documentation/licenses/license.txt", license.as_bytes()),
         (sources::ENTRY, built_from.as_bytes()),
     ]);
+    entries.extend(
+        source_entries
+            .iter()
+            .map(|(name, bytes)| (name.as_str(), bytes.as_slice())),
+    );
     zip_bytes(&entries)
 }

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds the modules of the source-code FMUs (docs/portability.md, "Source-code FMUs"):
+# each FMU library (fmu_plant, fmu_controller and the test-only fmu_panic), the same
+# crates as the shipped binaries, built for wasm32-unknown-unknown (profile `wasm`:
+# `ship` with panic = "abort", so that a panic traps) and translated to C by wasm2c
+# (Debian's wabt 1.0.32), into $SOURCES_DIR/<id>.c and <id>.h (target/sources/module
+# unless set). The packer (`--sources DIR`) adds them to the FMU's sources/ with the
+# runtime and the FMI shim (modelDescription/src/source_fmu/).
+#
+# As for the other platforms (scripts/build-cross.sh), Rust's toolchain here has no std
+# for wasm32 and rustup cannot fetch one: Debian's rustc-web builds it with cargo's
+# -Zbuild-std (RUSTC_BOOTSTRAP=1), linked by LLVM's wasm-ld (Debian lld-14). The target
+# directory is the cross builds' ($CROSS_TARGET_DIR, one per machine). Installs what is
+# missing (rustc-web, rust-web-src, lld-14, wabt); a tool that cannot be had stops the
+# script with its name.
+# Usage: scripts/build-sources.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/lib.sh
+
+CROSS=${CROSS_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/cross}
+OUT=${SOURCES_DIR:-target/sources/module}
+need_packages rustc-web:/usr/bin/rustc rust-web-src:/usr/lib/rustlib/src/rust/library \
+  lld-14:/usr/bin/wasm-ld-14 wabt:/usr/bin/wasm2c
+echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), wasm2c $(wasm2c --version)" >&2
+
+start=$SECONDS
+target=wasm32-unknown-unknown
+export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$CROSS
+# The workspace's crates always from this checkout (scripts/build-cross.sh says why).
+cargo clean --quiet --target "$target" --profile wasm \
+  -p crane -p fmi-export -p fmu-plant -p fmu-controller -p fmu-panic
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld-14 \
+  cargo build --quiet -Zbuild-std=std,panic_abort --target "$target" --profile wasm \
+  -p fmu-plant -p fmu-controller -p fmu-panic
+mkdir -p "$OUT"
+for id in fmu_plant fmu_controller fmu_panic; do
+  wasm=$CROSS/$target/wasm/$id.wasm
+  [ -f "$wasm" ] || { echo "build-sources: $wasm was not built" >&2; exit 1; }
+  # The module's names, not the Rust symbols: smaller C, and no path in it.
+  wasm2c --no-debug-names --module-name="$id" -o "$OUT/$id.c" "$wasm"
+done
+echo "built the source modules in $((SECONDS - start)) s: $OUT/<id>.c" >&2

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# The source-code FMUs (docs/portability.md, "Source-code FMUs"), built from nothing but
+# what each FMU's own description lists (tests/python/source_build.py) and run against
+# the native libraries (tests/python/platform_runs.py through the C host: the 16 closed
+# loops' every exchanged value bit for bit, FMU states that cross both ways at t = 7 s,
+# the panic FMU's error with the host living on):
+#   - x86-64 with gcc and clang, each at -O0 and -O2, -std=c99 -pedantic -Wall -Werror;
+#   - armv7 hard-float (arm-linux-gnueabihf-gcc -O2) under qemu-arm;
+#   - the three FMUs linked statically into one host executable, each under
+#     FMI2_FUNCTION_PREFIX=<id>_, every global symbol of each in its FMU's namespace
+#     (<id>_, or wasm2c's Z_<id>Z_ / Z_<id>_ for the module's own);
+#   - FMI 3.0's sources (buildDescription.xml), compiled by both compilers.
+# Packs the source-code FMUs first (target/fmu-source/, fmi3/ beside; the module from
+# scripts/build-sources.sh, the ship library of scripts/package.sh beside the sources).
+# Installs what is missing (clang-14, the armhf cross compiler and libc, qemu-user-static;
+# build-sources.sh its own). Ends with "source FMUs: N passed, M failed".
+# Usage: scripts/check-sources.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/lib.sh
+
+need_packages clang-14:/usr/bin/clang-14 gcc-arm-linux-gnueabihf:/usr/bin/arm-linux-gnueabihf-gcc \
+  libc6-dev-armhf-cross:/usr/arm-linux-gnueabihf/include/stdio.h qemu-user-static:/usr/bin/qemu-arm-static
+scripts/build-sources.sh
+PY=$(scripts/python-env.sh main)
+linux=target/x86_64-unknown-linux-gnu/ship
+[ -f "$linux/libfmu_plant.so" ] || { echo "check-sources: $linux/libfmu_plant.so is missing: run scripts/package.sh" >&2; exit 1; }
+out=target/fmu-source
+rm -rf "$out"
+for id in fmu_plant fmu_controller fmu_panic; do
+  for standard in fmi2 fmi3; do
+    [ "$id" = fmu_panic ] && [ "$standard" = fmi3 ] && continue
+    flag=() dir=$out
+    [ "$standard" = fmi3 ] && flag=(--fmi3) dir=$out/fmi3
+    cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
+      "${flag[@]}" --sources target/sources/module "$linux/lib$id.so" "$dir/$id.fmu"
+  done
+done
+echo "packed the source-code FMUs into $out/ and $out/fmi3/" >&2
+tests/c-host/build.sh
+
+work=target/source-builds
+rm -rf "$work"
+mkdir -p "$work/native"
+for id in fmu_plant fmu_controller fmu_panic; do
+  fmu=target/fmu/$id.fmu
+  [ "$id" = fmu_panic ] && fmu=target/fmu-test/$id.fmu
+  mkdir -p "$work/native/$id" && unzip -q "$fmu" -d "$work/native/$id"
+done
+log=$work/log
+: > "$log"
+build() { # NAME CC PLATFORM FLAGS... : the three FMI 2.0 libraries into $work/NAME
+  local name=$1 cc=$2 platform=$3 id
+  shift 3
+  for id in fmu_plant fmu_controller fmu_panic; do
+    "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/$name" --cc "$cc" \
+      --platform "$platform" "${@/#/--flag=}"
+  done
+}
+runs() { # NAME HOST DIR : the platform checks against the native libraries
+  (cd tests/python && "$PY" platform_runs.py "$1" ../../target/c-host/host "../../$work/native" \
+    "$2" "../../$3" "../../$work/states") | tee -a "$log"
+}
+for cc in gcc clang-14; do
+  for opt in -O0 -O2; do
+    build "$cc$opt" "$cc" linux64 "$opt"
+    runs "x86-64 from sources ($cc $opt)" ../../target/c-host/host "$work/$cc$opt"
+  done
+done
+
+build armv7 arm-linux-gnueabihf-gcc aarch32-linux -O2
+arm-linux-gnueabihf-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
+  -o "$work/armv7/host" tests/c-host/host.c -ldl -lm
+runs "armv7 from sources (arm-linux-gnueabihf-gcc -O2, qemu-arm)" \
+  "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/armv7"
+
+# One executable: every FMU's archive, each under its prefix.
+for id in fmu_plant fmu_controller fmu_panic; do
+  "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/static" --cc gcc --flag=-O2 --static
+  foreign=$(nm -g --defined-only "$work/static/$id/lib$id.a" | awk 'NF == 3 { print $3 }' | grep -v -e "^${id}_" -e "^Z_${id}Z_" -e "^Z_${id}_" || true)
+  if [ -n "$foreign" ]; then
+    echo "check-sources: lib$id.a defines names outside its namespace (${id}_, Z_${id}Z_, Z_${id}_):" $foreign | tee -a "$log" >&2
+    echo "static symbols: 0 passed, 1 failed" >> "$log"
+  else
+    echo "lib$id.a: every global symbol is in the FMU's namespace (${id}_, Z_${id}Z_, Z_${id}_)" | tee -a "$log"
+    echo "static symbols: 1 passed, 0 failed" >> "$log"
+  fi
+done
+gcc -O2 -Wall -Wextra -Werror -DCRANE_STATIC_FMUS -ImodelDescription/headers -o "$work/static/host" \
+  tests/c-host/host.c tests/c-host/static.c "$work"/static/*/lib*.a -lm
+runs "one static executable of the three FMUs (gcc -O2, FMI2_FUNCTION_PREFIX)" \
+  "../../$work/static/host" "$work/static"
+
+# FMI 3.0: the buildDescription.xml builds with both compilers.
+for cc in gcc clang-14; do
+  for id in fmu_plant fmu_controller; do
+    if "$PY" tests/python/source_build.py "$out/fmi3/$id.fmu" "$work/fmi3-$cc" --cc "$cc" \
+      --platform x86_64-linux --flag=-O2; then
+      echo "fmi3 sources: 1 passed, 0 failed" >> "$log"
+    else
+      echo "fmi3 sources: 0 passed, 1 failed" >> "$log"
+    fi
+  done
+done
+
+awk '/: [0-9]+ passed, [0-9]+ failed$/ { n = split($0, w, " "); p += w[n - 3]; f += w[n - 1] }
+     END { printf "source FMUs: %d passed, %d failed\n", p, f; exit f > 0 }' "$log"
