@@ -6,6 +6,9 @@
 # the panic FMU's error with the host living on):
 #   - x86-64 with gcc and clang, each at -O0 and -O2, -std=c99 -pedantic -Wall -Werror;
 #   - armv7 hard-float (arm-linux-gnueabihf-gcc -O2) under qemu-arm;
+#   - aarch64, a CPU with fused multiply-add, by aarch64-linux-gnu-gcc -O2 with nothing
+#     but the compiler's defaults (GNU C, which contracts where it may) under qemu-aarch64:
+#     the sources' own pragma keeps the bits;
 #   - the three FMUs linked statically into one host executable, each under
 #     FMI2_FUNCTION_PREFIX=<id>_, every global symbol of each in its FMU's namespace
 #     (<id>_, or wasm2c's Z_<id>Z_ / Z_<id>_ for the module's own);
@@ -20,7 +23,8 @@ cd "$(dirname "$0")/.."
 source scripts/lib.sh
 
 need_packages clang-14:/usr/bin/clang-14 gcc-arm-linux-gnueabihf:/usr/bin/arm-linux-gnueabihf-gcc \
-  libc6-dev-armhf-cross:/usr/arm-linux-gnueabihf/include/stdio.h qemu-user-static:/usr/bin/qemu-arm-static
+  libc6-dev-armhf-cross:/usr/arm-linux-gnueabihf/include/stdio.h qemu-user-static:/usr/bin/qemu-arm-static \
+  gcc-aarch64-linux-gnu:/usr/bin/aarch64-linux-gnu-gcc libc6-dev-arm64-cross:/usr/aarch64-linux-gnu/include/stdio.h
 scripts/build-sources.sh
 PY=$(scripts/python-env.sh main)
 linux=target/x86_64-unknown-linux-gnu/ship
@@ -49,12 +53,13 @@ for id in fmu_plant fmu_controller fmu_panic; do
 done
 log=$work/log
 : > "$log"
-build() { # NAME CC PLATFORM FLAGS... : the three FMI 2.0 libraries into $work/NAME
-  local name=$1 cc=$2 platform=$3 id
+build() { # NAME CC PLATFORM [--compiler-defaults] FLAGS... : the three FMI 2.0 libraries into $work/NAME
+  local name=$1 cc=$2 platform=$3 id mode=()
   shift 3
+  [ "${1:-}" = --compiler-defaults ] && { mode=(--compiler-defaults); shift; }
   for id in fmu_plant fmu_controller fmu_panic; do
     "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/$name" --cc "$cc" \
-      --platform "$platform" "${@/#/--flag=}"
+      --platform "$platform" "${mode[@]}" "${@/#/--flag=}"
   done
 }
 runs() { # NAME HOST DIR : the platform checks against the native libraries
@@ -73,6 +78,16 @@ arm-linux-gnueabihf-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
   -o "$work/armv7/host" tests/c-host/host.c -ldl -lm
 runs "armv7 from sources (arm-linux-gnueabihf-gcc -O2, qemu-arm)" \
   "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/armv7"
+
+build aarch64 aarch64-linux-gnu-gcc aarch64-linux --compiler-defaults -O2
+aarch64-linux-gnu-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
+  -o "$work/aarch64/host" tests/c-host/host.c -ldl -lm
+fused=$(aarch64-linux-gnu-objdump -d "$work/aarch64/fmu_controller/binaries/aarch64-linux/fmu_controller.so" |
+  grep -cE '\sf(n)?m(add|sub)\s' || true)
+echo "aarch64 gcc -O2, GNU C: $fused fused multiply-adds in the controller's library" | tee -a "$log"
+echo "no fused multiply-add: $((fused == 0)) passed, $((fused != 0)) failed" >> "$log"
+runs "aarch64 from sources (aarch64-linux-gnu-gcc -O2, the compiler's defaults, qemu-aarch64)" \
+  "qemu-aarch64-static -L /usr/aarch64-linux-gnu ../../$work/aarch64/host" "$work/aarch64"
 
 # One executable: every FMU's archive, each under its prefix.
 for id in fmu_plant fmu_controller fmu_panic; do

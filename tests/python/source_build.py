@@ -5,10 +5,13 @@ preprocessor definitions and language). Nothing else of the FMU is used: only
 modelDescription.xml and sources/ are unpacked. A thin driver of the C compiler.
 
 Usage: python source_build.py FMU OUT --cc CC [--flag F]... [--platform P] [--static]
+                               [--compiler-defaults]
   writes OUT/<id>/modelDescription.xml, OUT/<id>/sources/ and the library
   OUT/<id>/binaries/P/<id>.so (P: linux64 unless given), compiled with
-  CC -std=c99 -pedantic -Wall -Werror F...; with --static, the objects compiled with
-  FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX = <id>_ into OUT/<id>/lib<id>.a instead.
+  CC -std=c99 -pedantic -Wall -Werror F... (--compiler-defaults: CC F... alone, the
+  compiler's own language mode, e.g. GCC's GNU C, which contracts a*b+c where it may);
+  with --static, the objects compiled with FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX =
+  <id>_ into OUT/<id>/lib<id>.a instead.
 """
 
 import argparse
@@ -66,8 +69,11 @@ def description(fmu, out):
     return root, model, version, build
 
 
+STRICT = ["-std=c99", "-pedantic", "-Wall", "-Werror"]
+
+
 def compile_one(cc, flags, build, source, obj):
-    cmd = [*cc, "-std=c99", "-pedantic", "-Wall", "-Werror", *flags, *build["options"],
+    cmd = [*cc, *flags, *build["options"],
            *[f"-D{d}" for d in build["defines"]], *[f"-I{i}" for i in build["includes"]],
            f"-I{HEADERS}", "-c", str(source), "-o", str(obj)]
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -83,10 +89,11 @@ def main():
     ap.add_argument("--flag", action="append", default=[])
     ap.add_argument("--platform", default="linux64")
     ap.add_argument("--static", action="store_true")
+    ap.add_argument("--compiler-defaults", action="store_true")
     args = ap.parse_args()
     root, model, version, build = description(args.fmu, args.out)
     cc = args.cc.split()
-    flags = list(args.flag)
+    flags = ([] if args.compiler_defaults else STRICT) + list(args.flag)
     if args.static:
         prefix = "FMI3_FUNCTION_PREFIX" if version.startswith("3") else "FMI2_FUNCTION_PREFIX"
         flags.append(f"-D{prefix}={model}_")
