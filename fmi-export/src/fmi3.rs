@@ -92,13 +92,8 @@ pub unsafe fn instantiate<M: Model>(
 
 /// The host's `fmi3LogMessageCallback` (NULL: no logging) with its
 /// `instanceEnvironment`, as the shared layer calls it.
-/// In the source-code FMU's module the pointer is the shim's placeholder, and the
-/// module logs through the shim ([`crate::wasm::logger`]).
+#[cfg(not(target_family = "wasm"))]
 fn logger_of(log: Option<Fmi3LogMessageCallback>, environment: Fmi3InstanceEnvironment) -> Logger {
-    #[cfg(target_family = "wasm")]
-    if log.is_some() {
-        return crate::wasm::logger();
-    }
     Logger::new(move |_name, status, category, message| {
         if let Some(log) = log {
             // SAFETY: the host keeps the callback valid as long as the instance (FMI 3.0
@@ -107,6 +102,13 @@ fn logger_of(log: Option<Fmi3LogMessageCallback>, environment: Fmi3InstanceEnvir
             unsafe { log(environment, status, category.as_ptr(), message.as_ptr()) };
         }
     })
+}
+
+/// In the source-code FMU's module a non-NULL pointer is the shim's placeholder, and the
+/// module logs through the shim.
+#[cfg(target_family = "wasm")]
+fn logger_of(log: Option<Fmi3LogMessageCallback>, _: Fmi3InstanceEnvironment) -> Logger {
+    log.map_or_else(|| Logger::new(|_, _, _, _| {}), |_| crate::wasm::logger())
 }
 
 /// What `fmi3InstantiateCoSimulation`'s own arguments ask that this FMU cannot do.
