@@ -3,9 +3,12 @@
 # each FMU library (fmu_plant, fmu_controller and the test-only fmu_panic), the same
 # crates as the shipped binaries, built for wasm32-unknown-unknown (profile `wasm`:
 # `ship` with panic = "abort", so that a panic traps) and translated to C by wasm2c
-# (Debian's wabt 1.0.32), into $SOURCES_DIR/<id>.c and <id>.h (target/sources/module
-# unless set). The packer (`--sources DIR`) adds them to the FMU's sources/ with the
-# runtime and the FMI shim (modelDescription/src/source_fmu/).
+# (Debian's wabt 1.0.32), into target/sources/module/<id>.c and <id>.h. The packer
+# (`--sources DIR`) adds them to the FMU's sources/ with the runtime and the FMI shim
+# (modelDescription/src/source_fmu/). Then the armv7 hard-float libraries from those
+# sources, one per standard (each FMU's sources serve one standard), by zig cc against
+# glibc 2.17's symbols (the pinned ziglang of .venv): target/sources/aarch32-linux/
+# {fmi2,fmi3}/<id>.so, for the packer's `--binary aarch32-linux=…`.
 #
 # As for the other platforms (scripts/build-cross.sh), Rust's toolchain here has no std
 # for wasm32 and rustup cannot fetch one: Debian's rustc-web builds it with cargo's
@@ -19,7 +22,7 @@ cd "$(dirname "$0")/.."
 source scripts/lib.sh
 
 CROSS=${CROSS_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/cross}
-OUT=${SOURCES_DIR:-target/sources/module}
+OUT=target/sources/module
 need_packages rustc-web:/usr/bin/rustc rust-web-src:/usr/lib/rustlib/src/rust/library \
   lld-14:/usr/bin/wasm-ld-14 wabt:/usr/bin/wasm2c
 echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), wasm2c $(wasm2c --version)" >&2
@@ -41,3 +44,32 @@ for id in fmu_plant fmu_controller fmu_panic; do
   wasm2c --no-debug-names --module-name="$id" -o "$OUT/$id.c" "$wasm"
 done
 echo "built the source modules in $((SECONDS - start)) s: $OUT/<id>.c" >&2
+
+start=$SECONDS
+unset RUSTC RUSTC_BOOTSTRAP CARGO_TARGET_DIR
+PY=$(scripts/python-env.sh main)
+arm=target/sources/aarch32-linux
+rm -rf "$arm"
+for id in fmu_plant fmu_controller fmu_panic; do
+  for standard in fmi2 fmi3; do
+    [ "$id" = fmu_panic ] && [ "$standard" = fmi3 ] && continue
+    flag=()
+    [ "$standard" = fmi3 ] && flag=(--fmi3)
+    dir=$arm/$standard/$id
+    cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
+      "${flag[@]}" --write-sources "$OUT" "$dir/sources"
+    # The files the FMU lists (modelDescription/src/source_fmu: compiled_files), the
+    # FMI functions alone exported (their headers mark them visible).
+    (cd "$dir/sources" && "$PY" -m ziglang cc -target arm-linux-gnueabihf.2.17 -mcpu=cortex_a7 \
+      -std=c99 -O2 -g0 -fPIC -shared -fvisibility=hidden -I. -I"$OLDPWD/modelDescription/headers" \
+      -o "../../$id.so" "$id.c" crane_rt.c "$standard.c" -lm) &
+  done
+done
+wait
+for id in fmu_plant fmu_controller fmu_panic; do
+  for standard in fmi2 fmi3; do
+    [ "$id" = fmu_panic ] && [ "$standard" = fmi3 ] && continue
+    [ -f "$arm/$standard/$id.so" ] || { echo "build-sources: $arm/$standard/$id.so was not built" >&2; exit 1; }
+  done
+done
+echo "built the armv7 libraries in $((SECONDS - start)) s: $arm/<fmi2|fmi3>/<id>.so" >&2

@@ -12,9 +12,16 @@
 #   - the three FMUs linked statically into one host executable, each under
 #     FMI2_FUNCTION_PREFIX=<id>_, every global symbol of each in its FMU's namespace
 #     (<id>_, or wasm2c's Z_<id>Z_ / Z_<id>_ for the module's own);
-#   - FMI 3.0's sources (buildDescription.xml), compiled by both compilers.
-# Packs the source-code FMUs first (target/fmu-source/, fmi3/ beside; the module from
-# scripts/build-sources.sh, the ship library of scripts/package.sh beside the sources).
+#   - FMI 3.0's sources (buildDescription.xml), compiled by both compilers;
+#   - the conformance suite (every function in every state), the fuzzers of both
+#     standards (100,000 calls each) and the panic suite of tests/tests against the
+#     source-built libraries under AddressSanitizer and UndefinedBehaviorSanitizer (gcc
+#     -O1 -fsanitize=address,undefined -fno-sanitize-recover=all, packed into FMUs under
+#     target/source-sanitized/, CRANE_FMU_DIR): any finding fails.
+# Packs the source-code FMUs first (target/fmu-source/, fmi3/ beside; the module and
+# the armv7 libraries from scripts/build-sources.sh, the ship library of
+# scripts/package.sh beside them), and runs their own armv7 library (binaries/
+# aarch32-linux, zig cc against glibc 2.17) under qemu-arm too.
 # Installs what is missing (clang-14, the armhf cross compiler and libc, qemu-user-static;
 # build-sources.sh its own). Ends with "source FMUs: N passed, M failed".
 # Usage: scripts/check-sources.sh
@@ -37,7 +44,9 @@ for id in fmu_plant fmu_controller fmu_panic; do
     flag=() dir=$out
     [ "$standard" = fmi3 ] && flag=(--fmi3) dir=$out/fmi3
     cargo run --quiet --release -p "${id//_/-}" --features pack --bin "pack_${id#fmu_}" -- \
-      "${flag[@]}" --sources target/sources/module "$linux/lib$id.so" "$dir/$id.fmu"
+      "${flag[@]}" --sources target/sources/module \
+      --binary "aarch32-linux=target/sources/aarch32-linux/$standard/$id.so" \
+      "$linux/lib$id.so" "$dir/$id.fmu"
   done
 done
 echo "packed the source-code FMUs into $out/ and $out/fmi3/" >&2
@@ -89,6 +98,13 @@ echo "no fused multiply-add: $((fused == 0)) passed, $((fused != 0)) failed" >> 
 runs "aarch64 from sources (aarch64-linux-gnu-gcc -O2, the compiler's defaults, qemu-aarch64)" \
   "qemu-aarch64-static -L /usr/aarch64-linux-gnu ../../$work/aarch64/host" "$work/aarch64"
 
+mkdir -p "$work/shipped-armv7"
+for id in fmu_plant fmu_controller fmu_panic; do
+  unzip -q "$out/$id.fmu" -d "$work/shipped-armv7/$id"
+done
+runs "armv7, the FMUs' own binaries/aarch32-linux (zig cc, glibc 2.17), under qemu-arm" \
+  "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/shipped-armv7"
+
 # One executable: every FMU's archive, each under its prefix.
 for id in fmu_plant fmu_controller fmu_panic; do
   "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/static" --cc gcc --flag=-O2 --static
@@ -116,6 +132,38 @@ for cc in gcc clang-14; do
       echo "fmi3 sources: 0 passed, 1 failed" >> "$log"
     fi
   done
+done
+
+# The black-box suites against the sanitized source builds (the FMUs' own packing, the
+# library replaced: tests/python/source_build.py --into-fmu).
+san=target/source-sanitized
+rm -rf "$san"
+sanitize=(--flag=-O1 --flag=-g --flag=-fno-omit-frame-pointer
+  --flag=-fsanitize=address,undefined --flag=-fno-sanitize-recover=all)
+for id in fmu_plant fmu_controller fmu_panic; do
+  dest=$san/fmu/$id.fmu
+  [ "$id" = fmu_panic ] && dest=$san/fmu-test/$id.fmu
+  "$PY" tests/python/source_build.py "$out/$id.fmu" "$san/build" --cc gcc "${sanitize[@]}" --into-fmu "$dest"
+  [ "$id" = fmu_panic ] && continue
+  "$PY" tests/python/source_build.py "$out/fmi3/$id.fmu" "$san/build3" --cc gcc --platform x86_64-linux \
+    "${sanitize[@]}" --into-fmu "$san/fmu/fmi3/$id.fmu"
+done
+suites=(conformance fuzz fuzz3 panic)
+built=$(cargo test -p crane-fmu-tests "${suites[@]/#/--test=}" --no-run 2>&1 | tee /dev/stderr)
+preload="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)"
+for suite in "${suites[@]}"; do
+  bin=$(grep -o "(target/debug/deps/$suite-[0-9a-f]*)" <<<"$built" | tr -d '()')
+  [ -x "$bin" ] || { echo "check-sources: the $suite suite was not built" >&2; exit 1; }
+  echo "== $suite against the sanitized source builds" >&2
+  # Its own result line counts; a sanitizer finding aborts the process (exit non-zero).
+  if CRANE_FMU_DIR=$PWD/$san/fmu CRANE_FMU_FROM_SOURCES=1 LD_PRELOAD=$preload ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 "$bin" 2>&1 | tee "$work/$suite.log"; then
+    awk -v s="$suite" '/^test result:/ { printf "sanitized %s: %d passed, %d failed\n", s, $4, $6 }' \
+      "$work/$suite.log" | tail -n 1 >> "$log"
+  else
+    echo "sanitized $suite: 0 passed, 1 failed" >> "$log"
+    grep -m 5 -e "Sanitizer" -e "runtime error" "$work/$suite.log" >&2 || true
+  fi
 done
 
 awk '/: [0-9]+ passed, [0-9]+ failed$/ { n = split($0, w, " "); p += w[n - 3]; f += w[n - 1] }

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# A release in dist/ (or DIR): both FMUs in both standards, each carrying five binaries —
-# this machine's x86-64 Linux library (glibc 2.17, scripts/package.sh) and those of
+# A release in dist/ (or DIR): both FMUs in both standards, each carrying six binaries —
+# this machine's x86-64 Linux library (glibc 2.17, scripts/package.sh), those of
 # scripts/build-cross.sh: Windows x64, aarch64 Linux (glibc 2.17), macOS x86-64 and
-# arm64 — every binary checked by the packer (model_description::binary: format and
+# arm64, and armv7 Linux (binaries/aarch32-linux, glibc 2.17) built from the FMU's own
+# sources — and those sources (sources/, scripts/build-sources.sh: a source-code FMU),
+# every binary checked by the packer (model_description::binary: format and
 # architecture of its folder, exactly the standards' exported functions, system
 # libraries only); the closed loop crane.ssp around them; an SBOM per FMU library
 # (CycloneDX JSON, by cargo-cyclonedx, pinned, installed once per machine into
@@ -16,6 +18,7 @@ dist=${1:-dist}
 others=(x86_64-windows aarch64-linux x86_64-darwin aarch64-darwin)
 scripts/package.sh
 scripts/build-cross.sh "${others[@]}"
+scripts/build-sources.sh
 linux=target/x86_64-unknown-linux-gnu/ship
 rm -rf "$dist"
 mkdir -p "$dist/fmi3" "$dist/sbom"
@@ -29,8 +32,10 @@ for id in fmu_plant fmu_controller; do
     flag=() dir=$dist
     [ "$standard" = fmi3 ] && flag=(--fmi3) dir=$dist/fmi3
     cargo run --quiet --release -p "$crate" --features pack --bin "pack_${id#fmu_}" -- \
-      "${flag[@]}" "${binaries[@]}" "$linux/lib$id.so" "$dir/$id.fmu"
-    echo "packed $dir/$id.fmu (x86_64-linux ${others[*]})"
+      "${flag[@]}" "${binaries[@]}" --sources target/sources/module \
+      --binary "aarch32-linux=target/sources/aarch32-linux/$standard/$id.so" \
+      "$linux/lib$id.so" "$dir/$id.fmu"
+    echo "packed $dir/$id.fmu (x86_64-linux ${others[*]} aarch32-linux, and sources/)"
   done
 done
 cargo run --quiet --release -p model-description --bin pack_ssp -- "$dist/crane.ssp" \

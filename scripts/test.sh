@@ -9,7 +9,7 @@
 # calls (scripts/instructions.sh, callgrind), the FMUs built for Windows x64 and aarch64
 # Linux and run under wine and qemu-aarch64 against this machine's
 # (scripts/check-platforms.sh), the source-code FMUs built from their descriptions and
-# run against the native libraries (scripts/check-sources.sh), the release with five platforms (scripts/release.sh
+# run against the native libraries (scripts/check-sources.sh), the release with six platforms and its sources (scripts/release.sh
 # target/dist, checked by tests/python/test_release.py), the packages packed from a
 # second checkout path byte for byte (scripts/check-reproducible.sh), valgrind
 # memcheck over both FMUs
@@ -145,7 +145,7 @@ step "the source-code FMUs: built from their descriptions with gcc and clang, fo
 scripts/check-sources.sh | tee "$log.sources"
 tail -n 1 "$log.sources" >> "$log"
 
-step "the release: FMUs with five platforms' binaries, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
+step "the release: FMUs with six platforms' binaries and their sources, the SSP, SBOMs, SHA256SUMS (scripts/release.sh target/dist)"
 scripts/release.sh target/dist
 
 step "the packages do not depend on the checkout's path (scripts/check-reproducible.sh)"

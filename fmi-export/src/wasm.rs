@@ -13,15 +13,16 @@
 //!   forwards each message to the host's logger with the instance's name and
 //!   environment (FMI 2.0: with the format `"%s"`);
 //! - **panics**: the module is built with `panic = "abort"`, so a panic traps (wasm's
-//!   `unreachable`) instead of unwinding to [`crate::ffi::guard`]. The panic hook logs
-//!   the message through the same import first; the shim turns the trap into `…Error`
-//!   and a log line, and the trapped instance refuses every call but being freed;
+//!   `unreachable`) instead of unwinding to [`crate::ffi::guard`]. The panic hook hands
+//!   the message to the shim first (import `crane.panic`); the shim turns the trap into
+//!   `…Error` and one log line with the call's name and the message, and the trapped
+//!   instance refuses every call but being freed;
 //! - **arguments**: the shim copies value arrays, strings and FMU states into a scratch
 //!   buffer in the module's memory ([`crane_scratch`]) and the results back out.
 
 use std::ffi::{CStr, c_char};
 
-use crate::ffi::{ERROR, Logger, Status};
+use crate::ffi::{Logger, Status};
 
 #[link(wasm_import_module = "crane")]
 unsafe extern "C" {
@@ -29,6 +30,10 @@ unsafe extern "C" {
     /// to the host's logger of this instance, under `category`.
     #[link_name = "log"]
     fn host_log(status: Status, category: *const c_char, message: *const c_char);
+    /// The shim's record of a panic: `message` (NUL-terminated, in this module's memory)
+    /// goes into the one log line of the trap that follows.
+    #[link_name = "panic"]
+    fn host_panic(message: *const c_char);
 }
 
 /// The logger of this module instance: every message goes to the shim's import (the
@@ -45,8 +50,9 @@ fn emit(status: Status, category: &CStr, message: &CStr) {
     unsafe { host_log(status, category.as_ptr(), message.as_ptr()) };
 }
 
-/// The panic hook of the module: the message to the host's logger, then the trap that
-/// `panic = "abort"` makes.
+/// The panic hook of the module: the message to the shim, which logs it with the call's
+/// name when the trap that `panic = "abort"` makes lands (as the native guard logs
+/// `…: internal error (panic): …`).
 fn report_panics() {
     std::panic::set_hook(Box::new(|info| {
         let message = info
@@ -55,9 +61,9 @@ fn report_panics() {
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".into());
-        let line = format!("internal error (panic): {message}").replace('\0', " ");
-        if let Ok(line) = std::ffi::CString::new(line) {
-            emit(ERROR, c"logStatusError", &line);
+        if let Ok(message) = std::ffi::CString::new(message.replace('\0', " ")) {
+            // SAFETY: a NUL-terminated string in this module's memory, alive for the call.
+            unsafe { host_panic(message.as_ptr()) };
         }
     }));
 }

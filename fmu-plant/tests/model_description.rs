@@ -112,3 +112,24 @@ fn golden_fmi3_model_description_is_current_and_valid_against_the_schema() {
     let e = model_description::validate_schema(&broken, Standard::Fmi3).unwrap_err();
     assert!(e.contains("outflow"), "{e}");
 }
+
+#[test]
+fn the_source_code_fmus_fmi2_xml_lists_its_sources_in_both_interfaces_and_is_valid() {
+    use fmi_export::instance::Standard;
+    let files = model_description::source_fmu::compiled_files(Standard::Fmi2, "fmu_plant");
+    let xml =
+        model_description::description::render_with_sources::<PlantFmu>(Standard::Fmi2, &files)
+            .unwrap();
+    model_description::validate_schema(&xml, Standard::Fmi2).unwrap();
+    let listed = "<SourceFiles>\n      <File name=\"fmu_plant.c\"/>\n      <File name=\"crane_rt.c\"/>\n      <File name=\"fmi2.c\"/>\n    </SourceFiles>";
+    assert_eq!(xml.matches(listed).count(), 2, "{xml}");
+    // Without sources, and under FMI 3.0 (buildDescription.xml lists them), the XML
+    // is the binary FMU's.
+    let plain = model_description::render::<PlantFmu>().unwrap();
+    assert!(!plain.contains("SourceFiles"));
+    assert_eq!(
+        model_description::description::render_with_sources::<PlantFmu>(Standard::Fmi3, &files)
+            .unwrap(),
+        model_description::render_for::<PlantFmu>(Standard::Fmi3).unwrap()
+    );
+}

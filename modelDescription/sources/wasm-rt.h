@@ -68,6 +68,7 @@ extern "C" {
 #define crane_rt_leave CRANE_RT_NAME(_crane_rt_leave)
 #define crane_rt_trap_message CRANE_RT_NAME(_crane_rt_trap_message)
 #define Z_craneZ_log CRANE_RT_NAME(_crane_log)
+#define Z_craneZ_panic CRANE_RT_NAME(_crane_panic)
 
 /* No guard pages and no signal handler: bounds are checked by the generated code. */
 #define WASM_RT_MEMCHECK_SIGNAL_HANDLER 0

@@ -443,11 +443,19 @@ fn write_xml<M: Model>(
 /// committed under `modelDescription/schema/`) with `xmllint` (Debian's libxml2-utils,
 /// which `scripts/test.sh` installs).
 pub fn validate_schema(xml: &str, standard: Standard) -> Result<(), String> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("schema");
-    let schema = match standard {
-        Standard::Fmi2 => dir.join("fmi2/fmi2ModelDescription.xsd"),
-        Standard::Fmi3 => dir.join("fmi3/fmi3ModelDescription.xsd"),
+    let (schema, what) = match standard {
+        Standard::Fmi2 => ("fmi2/fmi2ModelDescription.xsd", "FMI 2.0 XML"),
+        Standard::Fmi3 => ("fmi3/fmi3ModelDescription.xsd", "FMI 3.0 XML"),
     };
+    validate_against(xml, schema, what)
+}
+
+/// Validates `xml` (`what`, for the message) against the standards' schema `schema`
+/// (relative to `modelDescription/schema/`) with xmllint.
+pub fn validate_against(xml: &str, schema: &str, what: &str) -> Result<(), String> {
+    let schema = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("schema")
+        .join(schema);
     let mut child = std::process::Command::new("xmllint")
         .args(["--noout", "--schema"])
         .arg(&schema)
@@ -470,12 +478,7 @@ pub fn validate_schema(xml: &str, standard: Standard) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "{} is not valid against {}: {}",
-            if standard == Standard::Fmi3 {
-                "FMI 3.0 XML"
-            } else {
-                "FMI 2.0 XML"
-            },
+            "{what} is not valid against {}: {}",
             schema.display(),
             String::from_utf8_lossy(&out.stderr)
         ))

@@ -55,8 +55,8 @@ class Slave:
     standard: int = 2
 
     @classmethod
-    def load(cls, model_identifier, instance_name, standard=2):
-        directory = FMU_DIR if standard == 2 else FMU_DIR / "fmi3"
+    def load(cls, model_identifier, instance_name, standard=2, fmu_dir=FMU_DIR):
+        directory = fmu_dir if standard == 2 else fmu_dir / "fmi3"
         path = str(directory / f"{model_identifier}.fmu")
         md = read_model_description(path)
         unzipdir = extract(path)
@@ -111,13 +111,13 @@ class Slave:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=(), standard=2):
+def run_gauss_seidel(case, method, steps=STEPS, h=H, extra=(), standard=2, fmu_dir=FMU_DIR):
     """Runs `case` with `method` (a key of METHODS, or None: the controller's defaults),
-    then `extra` (instance, name, value) on top, through the FMUs of FMI `standard`;
-    returns a structured array with one row per t_k, k = 0 … steps (the controller's F
-    and x_ref at t_steps are NaN: never computed)."""
-    plant = Slave.load("fmu_plant", "plant", standard)
-    controller = Slave.load("fmu_controller", "controller", standard)
+    then `extra` (instance, name, value) on top, through the FMUs of FMI `standard`
+    (in `fmu_dir`, FMI 3.0 in its fmi3/); returns a structured array with one row per
+    t_k, k = 0 … steps (the controller's F and x_ref at t_steps are NaN: never computed)."""
+    plant = Slave.load("fmu_plant", "plant", standard, fmu_dir)
+    controller = Slave.load("fmu_controller", "controller", standard, fmu_dir)
     slaves = {"plant": plant, "controller": controller}
     try:
         plant.set_parameters(CASES[case])

@@ -11,7 +11,8 @@ Usage: python source_build.py FMU OUT --cc CC [--flag F]... [--platform P] [--st
   CC -std=c99 -pedantic -Wall -Werror F... (--compiler-defaults: CC F... alone, the
   compiler's own language mode, e.g. GCC's GNU C, which contracts a*b+c where it may);
   with --static, the objects compiled with FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX =
-  <id>_ into OUT/<id>/lib<id>.a instead.
+  <id>_ into OUT/<id>/lib<id>.a instead; with --into-fmu FILE, also a copy of FMU whose
+  binaries/P/<id>.so is the library built here (for the black-box suites).
 """
 
 import argparse
@@ -90,6 +91,7 @@ def main():
     ap.add_argument("--platform", default="linux64")
     ap.add_argument("--static", action="store_true")
     ap.add_argument("--compiler-defaults", action="store_true")
+    ap.add_argument("--into-fmu")
     args = ap.parse_args()
     root, model, version, build = description(args.fmu, args.out)
     cc = args.cc.split()
@@ -110,8 +112,22 @@ def main():
     else:
         lib = root / "binaries" / args.platform / f"{model}.so"
         lib.parent.mkdir(parents=True)
-        subprocess.run([*cc, "-shared", "-o", str(lib), *map(str, objs), "-lm"], check=True)
+        subprocess.run([*cc, *flags, "-shared", "-o", str(lib), *map(str, objs), "-lm"], check=True)
         print(f"built {lib} from {len(objs)} files ({' '.join(cc + flags)})")
+        if args.into_fmu:
+            replace_binary(args.fmu, args.into_fmu, f"binaries/{args.platform}/{model}.so", lib)
+
+
+def replace_binary(fmu, out, entry, lib):
+    """A copy of FMU at OUT with ENTRY's bytes those of LIB (the entry must exist)."""
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        if entry not in src.namelist():
+            sys.exit(f"{fmu} has no {entry}")
+        for info in src.infolist():
+            data = lib.read_bytes() if info.filename == entry else src.read(info)
+            dst.writestr(info, data)
+    print(f"wrote {out} with {entry} built from its sources")
 
 
 if __name__ == "__main__":

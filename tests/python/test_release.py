@@ -1,5 +1,6 @@
 """The release (scripts/release.sh target/dist, run by scripts/test.sh before pytest):
-every FMU carries the five platforms' binaries in its standard's folders and passes
+every FMU carries the six platforms' binaries in its standard's folders and its sources
+(a source-code FMU: FMI 2.0 <SourceFiles>, FMI 3.0 buildDescription.xml) and passes
 fmpy's validation and fmutool's checks, SHA256SUMS covers every file and matches, an SBOM per library names
 what is linked into it, and the packer refuses a binary for the wrong platform by name
 and reason."""
@@ -30,29 +31,37 @@ def dist():
 
 # (folder, suffix) of each platform's library, in the packer's order.
 PLATFORMS = {
-    "fmi2": [("linux64", ".so"), ("aarch64-linux", ".so"), ("win64", ".dll"),
-             ("darwin64", ".dylib"), ("aarch64-darwin", ".dylib")],
-    "fmi3": [("x86_64-linux", ".so"), ("aarch64-linux", ".so"), ("x86_64-windows", ".dll"),
-             ("x86_64-darwin", ".dylib"), ("aarch64-darwin", ".dylib")],
+    "fmi2": [("linux64", ".so"), ("aarch64-linux", ".so"), ("aarch32-linux", ".so"),
+             ("win64", ".dll"), ("darwin64", ".dylib"), ("aarch64-darwin", ".dylib")],
+    "fmi3": [("x86_64-linux", ".so"), ("aarch64-linux", ".so"), ("aarch32-linux", ".so"),
+             ("x86_64-windows", ".dll"), ("x86_64-darwin", ".dylib"), ("aarch64-darwin", ".dylib")],
+}
+# The sources each FMU lists (FMI 3.0 in buildDescription.xml).
+SOURCES = {
+    "fmi2": ["{id}.c", "{id}.h", "crane_rt.c", "crane_rt_config.h", "fmi2.c", "wasm-rt.h"],
+    "fmi3": ["buildDescription.xml", "{id}.c", "{id}.h", "crane_rt.c", "crane_rt_config.h",
+             "fmi3.c", "wasm-rt.h"],
 }
 
 
 @pytest.mark.parametrize("name", FMUS)
-def test_each_fmu_carries_five_platforms_and_validates(dist, name):
+def test_each_fmu_carries_six_platforms_and_its_sources_and_validates(dist, name):
     path = dist / name
     assert validate_fmu(str(path)) == []
-    # fmpy 0.3.32 names the platforms it knows (not aarch64 Linux).
-    assert sorted(supported_platforms(str(path))) == ["darwin64", "linux64", "win64"]
+    # fmpy 0.3.32 names the platforms it knows (not ARM Linux), and "c-code" for sources.
+    assert sorted(supported_platforms(str(path))) == ["c-code", "darwin64", "linux64", "win64"]
     identifier = path.stem
     standard = "fmi3" if name.startswith("fmi3/") else "fmi2"
     with zipfile.ZipFile(path) as z:
         binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
+        sources = sorted(n for n in z.namelist() if n.startswith("sources/"))
     assert binaries == sorted(f"binaries/{folder}/{identifier}{suffix}"
                               for folder, suffix in PLATFORMS[standard])
+    assert sources == sorted(f"sources/{f.format(id=identifier)}" for f in SOURCES[standard])
 
 
 @pytest.mark.parametrize("name", FMUS)
-def test_fmutool_finds_no_error_in_the_five_platform_fmus(dist, name):
+def test_fmutool_finds_no_error_in_the_release_fmus(dist, name):
     standard = "3" if name.startswith("fmi3/") else "2"
     fmutool = Path(sys.executable).parent / "fmutool"
     run = subprocess.run([str(fmutool), "-input", str(dist / name), "-check"],

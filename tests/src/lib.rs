@@ -22,9 +22,14 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use std::path::PathBuf;
 
-/// Where `scripts/package.sh` writes the FMUs.
+/// Where `scripts/package.sh` writes the FMUs; `CRANE_FMU_DIR` (absolute) when set, a
+/// folder laid out the same way (the test-only FMU in `../fmu-test/` beside it): the
+/// source-code FMUs' sanitizer builds of `scripts/check-sources.sh`.
 pub fn fmu_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu")
+    match std::env::var_os("CRANE_FMU_DIR") {
+        Some(dir) => PathBuf::from(dir),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"),
+    }
 }
 
 /// Opens a packaged FMU by model identifier; panics with the fix when it is missing or

@@ -2,12 +2,20 @@
 //! FMI layer as the shipped ones, see `tests/fmu-panic`) panics inside its model on
 //! demand. Each panic must come back as `fmi2Error` with a log line naming the call and
 //! the panic message, leave the instance in `error` (where reset still works) and
-//! leave the host process running.
+//! leave the host process running. A source-code FMU's library (`CRANE_FMU_FROM_SOURCES`
+//! set: scripts/check-sources.sh runs this suite against the sanitized source builds)
+//! traps on a panic instead, and the trapped instance refuses every call but being freed
+//! (docs/portability.md, "Source-code FMUs"): that is checked in place of the reset.
 
 use crane_fmu_tests::host::{ERROR, Host, OK, logged};
 use std::ptr::null_mut;
 
 const H: f64 = 1e-3;
+
+/// The library under test is built from a source-code FMU's sources.
+fn from_sources() -> bool {
+    std::env::var_os("CRANE_FMU_FROM_SOURCES").is_some()
+}
 
 #[test]
 fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
@@ -33,7 +41,9 @@ fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
             assert_eq!(h.lib.fmi2GetFMUstate(c, &mut state), OK);
             let mut size = 0;
             let status = h.lib.fmi2SerializedFMUstateSize(c, state, &mut size);
-            assert_eq!(h.lib.fmi2FreeFMUstate(c, &mut state), OK);
+            let freed = h.lib.fmi2FreeFMUstate(c, &mut state);
+            // A trapped instance refuses it (its states go with the instance).
+            assert_eq!(freed, if from_sources() { ERROR } else { OK });
             status
         }),
     ];
@@ -57,6 +67,21 @@ fn a_panic_in_any_model_callback_becomes_an_error_status_and_a_log_line() {
                 .any(|m| m.starts_with(call) && m.contains("internal error (panic): test panic")),
             "{call}: {lines:?}"
         );
+        if from_sources() {
+            assert!(
+                lines
+                    .iter()
+                    .any(|m| m.contains("this instance refuses every call but being freed")),
+                "{call}: {lines:?}"
+            );
+            // SAFETY: live (trapped) instance, freed once.
+            unsafe {
+                assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), ERROR, "{call}: trapped");
+                assert_eq!(lib.fmi2Reset(c), ERROR, "{call}: trapped, no reset");
+                lib.fmi2FreeInstance(c);
+            }
+            continue;
+        }
         // SAFETY: live instance.
         unsafe {
             assert_eq!(lib.fmi2DoStep(c, 0.0, H, 1), ERROR, "{call}: in error now");
@@ -107,7 +132,9 @@ fn a_panic_prints_nothing_on_the_hosts_stderr() {
             assert_eq!(host.lib.fmi2EnterInitializationMode(c), OK);
             assert_eq!(host.lib.fmi2ExitInitializationMode(c), OK);
             assert_eq!(host.lib.fmi2SetReal(c, &host.vr("trigger"), 1, &1.0), OK);
-            host.lib.fmi2DoStep(c, 0.0, H, 1)
+            let status = host.lib.fmi2DoStep(c, 0.0, H, 1);
+            host.lib.fmi2FreeInstance(c);
+            status
         };
         assert_eq!(status, ERROR);
         println!(

@@ -2,17 +2,17 @@
 //! headers the way auditwheel reads a wheel's: the libraries of its `DT_NEEDED` entries
 //! and the symbol versions of its `SHT_GNU_VERNEED` section (`GLIBC_2.14`, …).
 //!
-//! A shipped FMU library must load on every x86-64 and aarch64 Linux since glibc 2.17
-//! (the manylinux2014 floor, CentOS 7; also Rust's own minimum, and the first glibc for
-//! aarch64): it may need only the C
+//! A shipped FMU library must load on every x86-64, aarch64 and armv7 Linux since glibc
+//! 2.17 (the manylinux2014 floor, CentOS 7; also Rust's own minimum, and the first glibc
+//! for aarch64): it may need only the C
 //! runtime's libraries ([`SYSTEM_LIBRARIES`]) and no symbol version above
 //! [`GLIBC_FLOOR`] (nor `GCC_` above [`GCC_FLOOR`], for `libgcc_s`). The packer
 //! checks every library it packs ([`Needs::check`]).
 
-use object::read::elf::ElfFile64;
+use object::read::elf::{ElfFile, FileHeader};
 
 /// The libraries a shipped FMU may need: the C runtime, as in the manylinux policies.
-pub const SYSTEM_LIBRARIES: [&str; 7] = [
+pub const SYSTEM_LIBRARIES: [&str; 8] = [
     "libc.so.6",
     "libm.so.6",
     "libgcc_s.so.1",
@@ -20,6 +20,7 @@ pub const SYSTEM_LIBRARIES: [&str; 7] = [
     "libdl.so.2",
     "ld-linux-x86-64.so.2",
     "ld-linux-aarch64.so.1",
+    "ld-linux-armhf.so.3",
 ];
 
 /// The highest `GLIBC_` symbol version a shipped library may need.
@@ -39,11 +40,23 @@ pub struct Needs {
     pub versions: Vec<(String, String)>,
 }
 
-/// Reads what the 64-bit ELF shared library `data` needs (its machine is checked by
-/// [`crate::binary::check`], which reads the same file).
+/// Reads what the 64-bit or 32-bit ELF shared library `data` needs (its machine is
+/// checked by [`crate::binary::check`], which reads the same file).
 pub fn needs(data: &[u8]) -> Result<Needs, String> {
-    let bad = |e: object::Error| format!("not a readable 64-bit ELF file: {e}");
-    let file = ElfFile64::<object::Endianness>::parse(data).map_err(bad)?;
+    match object::FileKind::parse(data) {
+        Ok(object::FileKind::Elf64) => {
+            needs_of::<object::elf::FileHeader64<object::Endianness>>(data)
+        }
+        Ok(object::FileKind::Elf32) => {
+            needs_of::<object::elf::FileHeader32<object::Endianness>>(data)
+        }
+        _ => Err("not an ELF file".into()),
+    }
+}
+
+fn needs_of<H: FileHeader<Endian = object::Endianness>>(data: &[u8]) -> Result<Needs, String> {
+    let bad = |e: object::Error| format!("not a readable ELF file: {e}");
+    let file = ElfFile::<H>::parse(data).map_err(bad)?;
     let endian = file.endian();
     let sections = file.elf_section_table();
     let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();

@@ -24,6 +24,9 @@ pub enum Platform {
     LinuxX64,
     /// 64-bit ARM Linux.
     LinuxArm64,
+    /// 32-bit ARM Linux (armv7 hard-float): a library built from the source-code FMU's
+    /// sources of one standard (`sources/`), exporting that standard's functions.
+    LinuxArm32,
     /// x86-64 Windows.
     WindowsX64,
     /// x86-64 macOS.
@@ -33,9 +36,10 @@ pub enum Platform {
 }
 
 /// Every platform, in the order an FMU lists them.
-pub const PLATFORMS: [Platform; 5] = [
+pub const PLATFORMS: [Platform; 6] = [
     Platform::LinuxX64,
     Platform::LinuxArm64,
+    Platform::LinuxArm32,
     Platform::WindowsX64,
     Platform::DarwinX64,
     Platform::DarwinArm64,
@@ -62,6 +66,9 @@ impl Platform {
         match (standard, self) {
             (Standard::Fmi2, Platform::LinuxX64) => "linux64",
             (Standard::Fmi2, Platform::LinuxArm64) => "aarch64-linux",
+            // FMI 2.0.5 §2.3 names no 32-bit ARM folder and takes FMI 3.0's platform
+            // tuples for other platforms.
+            (_, Platform::LinuxArm32) => "aarch32-linux",
             (Standard::Fmi2, Platform::WindowsX64) => "win64",
             (Standard::Fmi2, Platform::DarwinX64) => "darwin64",
             (Standard::Fmi2, Platform::DarwinArm64) => "aarch64-darwin",
@@ -76,7 +83,7 @@ impl Platform {
     /// The shared library's file name suffix.
     pub fn suffix(self) -> &'static str {
         match self {
-            Platform::LinuxX64 | Platform::LinuxArm64 => ".so",
+            Platform::LinuxX64 | Platform::LinuxArm64 | Platform::LinuxArm32 => ".so",
             Platform::WindowsX64 => ".dll",
             Platform::DarwinX64 | Platform::DarwinArm64 => ".dylib",
         }
@@ -96,7 +103,7 @@ impl Platform {
 
     fn format(self) -> BinaryFormat {
         match self {
-            Platform::LinuxX64 | Platform::LinuxArm64 => BinaryFormat::Elf,
+            Platform::LinuxX64 | Platform::LinuxArm64 | Platform::LinuxArm32 => BinaryFormat::Elf,
             Platform::WindowsX64 => BinaryFormat::Pe,
             Platform::DarwinX64 | Platform::DarwinArm64 => BinaryFormat::MachO,
         }
@@ -106,7 +113,22 @@ impl Platform {
         match self {
             Platform::LinuxX64 | Platform::WindowsX64 | Platform::DarwinX64 => Architecture::X86_64,
             Platform::LinuxArm64 | Platform::DarwinArm64 => Architecture::Aarch64,
+            Platform::LinuxArm32 => Architecture::Arm,
         }
+    }
+
+    /// The functions a library of this platform exports in an FMU of `standard`: both
+    /// standards' (one Rust library serves both), or, built from a source-code FMU's
+    /// sources (armv7), the standard's own.
+    fn exports(self, standard: Standard) -> BTreeSet<String> {
+        let prefix = match standard {
+            Standard::Fmi2 => "fmi2",
+            Standard::Fmi3 => "fmi3",
+        };
+        standard_functions()
+            .into_iter()
+            .filter(|f| self != Platform::LinuxArm32 || f.starts_with(prefix))
+            .collect()
     }
 }
 
@@ -130,9 +152,14 @@ pub fn standard_functions() -> BTreeSet<String> {
         .collect()
 }
 
-/// Checks the binary `data` for `platform` (module docs); `any_glibc` lifts the glibc
-/// floor of a Linux binary (a benchmark's host-linked build).
-pub fn check(platform: Platform, data: &[u8], any_glibc: bool) -> Result<(), String> {
+/// Checks the binary `data` for `platform` in an FMU of `standard` (module docs);
+/// `any_glibc` lifts the glibc floor of a Linux binary (a benchmark's host-linked build).
+pub fn check(
+    platform: Platform,
+    standard: Standard,
+    data: &[u8],
+    any_glibc: bool,
+) -> Result<(), String> {
     let refuse = |why: String| Err(format!("binary for {platform:?}: {why}"));
     let file = match object::File::parse(data) {
         Ok(file) => file,
@@ -169,7 +196,7 @@ pub fn check(platform: Platform, data: &[u8], any_glibc: bool) -> Result<(), Str
         }
         Err(e) => return refuse(format!("unreadable exports: {e}")),
     }
-    let expected = standard_functions();
+    let expected = platform.exports(standard);
     let extra: Vec<&String> = exports.difference(&expected).collect();
     let missing: Vec<&String> = expected.difference(&exports).collect();
     if !extra.is_empty() || !missing.is_empty() {
@@ -281,7 +308,12 @@ mod tests {
         assert_eq!(Platform::named("aarch64-darwin"), Ok(Platform::DarwinArm64));
         assert!(Platform::named("win32").unwrap_err().contains("win32"));
         let folders: BTreeSet<&str> = PLATFORMS.iter().map(|p| p.folder(Standard::Fmi3)).collect();
-        assert_eq!(folders.len(), 5);
+        assert_eq!(folders.len(), 6);
+        assert_eq!(Platform::LinuxArm32.folder(Standard::Fmi2), "aarch32-linux");
+        assert_eq!(Platform::named("aarch32-linux"), Ok(Platform::LinuxArm32));
+        assert_eq!(Platform::LinuxArm32.exports(Standard::Fmi2).len(), 44);
+        assert_eq!(Platform::LinuxArm32.exports(Standard::Fmi3).len(), 75);
+        assert_eq!(Platform::LinuxArm64.exports(Standard::Fmi2).len(), 119);
     }
 
     /// A 64-bit little-endian arm64 Mach-O header with the load commands `commands`
@@ -323,16 +355,16 @@ mod tests {
     fn a_binary_of_another_platform_or_none_is_refused_by_name_and_reason() {
         // This test's own executable: an x86-64 ELF, exporting none of the functions.
         let exe = std::fs::read(std::env::current_exe().unwrap()).unwrap();
-        let e = check(Platform::WindowsX64, &exe, true).unwrap_err();
+        let e = check(Platform::WindowsX64, Standard::Fmi2, &exe, true).unwrap_err();
         assert!(
             e.contains("WindowsX64") && e.contains("Elf") && e.contains("Pe"),
             "{e}"
         );
-        let e = check(Platform::LinuxArm64, &exe, true).unwrap_err();
+        let e = check(Platform::LinuxArm64, Standard::Fmi2, &exe, true).unwrap_err();
         assert!(e.contains("X86_64") && e.contains("Aarch64"), "{e}");
-        let e = check(Platform::LinuxX64, &exe, true).unwrap_err();
+        let e = check(Platform::LinuxX64, Standard::Fmi2, &exe, true).unwrap_err();
         assert!(e.contains("missing"), "{e}");
-        let e = check(Platform::LinuxX64, b"not a library", true).unwrap_err();
+        let e = check(Platform::LinuxX64, Standard::Fmi2, b"not a library", true).unwrap_err();
         assert!(
             e.contains("LinuxX64") && e.contains("not a readable object file"),
             "{e}"

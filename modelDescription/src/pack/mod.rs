@@ -72,7 +72,7 @@ pub fn pack<M: Model>(
         }
         let bytes = read(path)?;
         // Refused by its own path (fmu_bytes_for checks every binary again).
-        binary::check(*platform, &bytes, any_glibc)
+        binary::check(*platform, standard, &bytes, any_glibc)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         binaries.push((*platform, bytes));
     }
@@ -124,7 +124,7 @@ pub fn fmu_bytes_with<M: Model>(
     module: Option<&Module>,
 ) -> Result<Vec<u8>, String> {
     for (platform, bytes) in binaries {
-        binary::check(*platform, bytes, any_glibc)?;
+        binary::check(*platform, standard, bytes, any_glibc)?;
     }
     let id = M::INFO.model_identifier;
     let source_entries = match module {

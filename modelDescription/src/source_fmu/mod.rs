@@ -142,7 +142,9 @@ fn build_description(id: &str, files: &[String]) -> String {
     for f in files {
         xml.push_str(&format!("      <SourceFile name=\"{f}\"/>\n"));
     }
-    xml.push_str("      <IncludeDirectory name=\".\"/>\n    </SourceFileSet>\n  </BuildConfiguration>\n</fmiBuildDescription>\n");
+    xml.push_str("      <IncludeDirectory name=\".\"/>\n    </SourceFileSet>\n");
+    xml.push_str("    <Library name=\"m\" external=\"true\" description=\"The C math library (sqrt, floor, ceil, trunc, nearbyint; -lm where it is not part of the C library)\"/>\n");
+    xml.push_str("  </BuildConfiguration>\n</fmiBuildDescription>\n");
     xml
 }
 
@@ -275,5 +277,16 @@ mod tests {
             );
         }
         assert!(xml.contains("modelIdentifier=\"m\"") && xml.contains("language=\"C99\""));
+        crate::description::validate_against(
+            &xml,
+            "fmi3/fmi3BuildDescription.xsd",
+            "buildDescription.xml",
+        )
+        .unwrap();
+        let broken = xml.replace("<SourceFile name", "<Source name");
+        assert!(
+            crate::description::validate_against(&broken, "fmi3/fmi3BuildDescription.xsd", "")
+                .is_err()
+        );
     }
 }

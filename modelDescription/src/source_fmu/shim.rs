@@ -8,11 +8,16 @@
 //! Each function copies every argument into the module's memory (a scratch buffer the
 //! module hands out, `crane_scratch`) and the results back: value arrays element by
 //! element where the module's type differs from the host's (`size_t` is 32-bit in the
-//! module, a C `bool` is converted to 0 or 1), strings with their NUL, FMU states as the
-//! module's handle, serialized states as bytes. A NULL array or pointer goes in as the
-//! module's NULL, so the module refuses it with its own message, as the native library
-//! does. Around every call into the module a trap (a panic, an out-of-bounds access)
-//! lands back here: the call returns `…Error` with a log line and the instance refuses
+//! module, a C `bool` is converted to 0 or 1), strings with their NUL, serialized states
+//! as bytes. An FMU state is the host's token of the module's handle, looked up in its
+//! instance's list before it is read: each instance has its own memory, where two
+//! instances' handles can be equal, so a token of another instance, or a freed one, goes
+//! in as a handle that is never live, and the module refuses it in its own words. A NULL
+//! array or pointer goes in as the module's NULL, so the module refuses it with its own
+//! message, as the native library does. `FreeInstance` looks the instance up in the
+//! live ones first (a second free is ignored, unread). Around every call into the module
+//! a trap (a panic, an out-of-bounds access) lands back here: the call returns `…Error`
+//! with one log line (the call's name and the panic's message) and the instance refuses
 //! every later call but being freed.
 //!
 //! Which `size_t` gives an array's length: the parameter right after it if that is a
@@ -405,8 +410,65 @@ struct Z_crane_instance_t {
   char* name;
   crane_rt_target target;
   @HOST@
+  /* The FMU states handed to the host: each its token of a module handle. */
+  struct crane_state** states;
+  size_t n_states, cap_states;
+  /* The message of a panic in the call under way (import crane.panic), for the trap's
+   * log line. */
+  char panic[400];
+  /* The next live instance (the registry FreeInstance looks in). */
+  struct Z_crane_instance_t* next;
 };
 typedef struct Z_crane_instance_t crane_instance;
+
+/* What the host holds for an FMU state: the module's handle. The host's token is the
+ * address of one of these, looked up in its instance's list before it is read, so a
+ * freed token or another instance's is refused (by the module, with its own message:
+ * the shim passes CRANE_UNKNOWN_STATE, which is never a live handle). */
+typedef struct crane_state {
+  uint32_t handle;
+} crane_state;
+#define CRANE_UNKNOWN_STATE 0xFFFFFFF0u
+
+/* The live instances, for FreeInstance: a second free, or a pointer not made here, is
+ * ignored without being read. Guarded by a spin lock where the compiler has atomics. */
+static crane_instance* crane_live = NULL;
+#if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L && !defined(__STDC_NO_ATOMICS__)
+#include <stdatomic.h>
+static atomic_flag crane_live_lock = ATOMIC_FLAG_INIT;
+#define CRANE_LOCK() while (atomic_flag_test_and_set(&crane_live_lock)) {}
+#define CRANE_UNLOCK() atomic_flag_clear(&crane_live_lock)
+#elif defined(__GNUC__) || defined(__clang__)
+static volatile int crane_live_lock = 0;
+#define CRANE_LOCK() while (__sync_lock_test_and_set(&crane_live_lock, 1)) {}
+#define CRANE_UNLOCK() __sync_lock_release(&crane_live_lock)
+#else
+#define CRANE_LOCK()
+#define CRANE_UNLOCK()
+#endif
+
+static void crane_register(crane_instance* in) {
+  CRANE_LOCK();
+  in->next = crane_live;
+  crane_live = in;
+  CRANE_UNLOCK();
+}
+
+/* Takes `c` out of the live instances; 0 when it is not one. */
+static int crane_unregister(void* c) {
+  crane_instance** at;
+  int found = 0;
+  CRANE_LOCK();
+  for (at = &crane_live; *at != NULL; at = &(*at)->next) {
+    if ((void*)*at == c) {
+      *at = (*at)->next;
+      found = 1;
+      break;
+    }
+  }
+  CRANE_UNLOCK();
+  return found;
+}
 
 static void crane_log(crane_instance* in, int status, const char* category, const char* message);
 
@@ -434,6 +496,79 @@ void Z_craneZ_log(struct Z_crane_instance_t* in, u32 status, u32 category, u32 m
   const char* c = crane_string(in, category);
   const char* m = crane_string(in, message);
   crane_log(in, (int)status, c != NULL ? c : "logStatusError", m != NULL ? m : "(a message outside the module's memory)");
+}
+
+/* The module's import: the message of a panic, kept for the trap's log line. */
+void Z_craneZ_panic(struct Z_crane_instance_t* in, u32 message) {
+  const char* m = crane_string(in, message);
+  size_t n = m != NULL ? strlen(m) : 0;
+  if (n >= sizeof in->panic) {
+    n = sizeof in->panic - 1;
+  }
+  if (n > 0) {
+    memcpy(in->panic, m, n);
+  }
+  in->panic[n] = '\0';
+}
+
+/* The module handle of the host's token `token`: 0 for NULL, CRANE_UNKNOWN_STATE for a
+ * token that is not a live state of this instance (never read). */
+static uint32_t crane_state_handle(crane_instance* in, void* token) {
+  size_t i;
+  if (token == NULL) {
+    return 0;
+  }
+  for (i = 0; i < in->n_states; i++) {
+    if ((void*)in->states[i] == token) {
+      return in->states[i]->handle;
+    }
+  }
+  return CRANE_UNKNOWN_STATE;
+}
+
+static void crane_state_forget(crane_instance* in, void* token) {
+  size_t i;
+  for (i = 0; i < in->n_states; i++) {
+    if ((void*)in->states[i] == token) {
+      free(in->states[i]);
+      in->states[i] = in->states[--in->n_states];
+      return;
+    }
+  }
+}
+
+/* The host's token after a call that was given `before` (module handle `given`) and left
+ * the module's `handle`: unchanged where the handle is, NULL where the module freed it,
+ * else a new token (when none can be allocated: NULL, logged, and *result an error). */
+static void* crane_state_after(crane_instance* in, void* before, uint32_t given, uint32_t handle, u32* result) {
+  crane_state* token;
+  if (handle == given) {
+    return before;
+  }
+  if (handle == 0) {
+    crane_state_forget(in, before);
+    return NULL;
+  }
+  if (in->n_states == in->cap_states) {
+    size_t cap = in->cap_states == 0 ? 4 : 2 * in->cap_states;
+    crane_state** grown = (crane_state**)realloc(in->states, cap * sizeof *grown);
+    if (grown == NULL) {
+      crane_logf(in, "out of memory for an FMU state's handle");
+      *result = 3;
+      return NULL;
+    }
+    in->states = grown;
+    in->cap_states = cap;
+  }
+  token = (crane_state*)malloc(sizeof *token);
+  if (token == NULL) {
+    crane_logf(in, "out of memory for an FMU state's handle");
+    *result = 3;
+    return NULL;
+  }
+  token->handle = handle;
+  in->states[in->n_states++] = token;
+  return token;
 }
 
 static int crane_module_ready = 0;
@@ -465,8 +600,13 @@ static crane_instance* crane_new(const char* function, const char* name) {
 }
 
 static void crane_delete(crane_instance* in) {
+  size_t i;
   Z_@ID@_free(&in->module);
   in->magic = 0;
+  for (i = 0; i < in->n_states; i++) {
+    free(in->states[i]);
+  }
+  free(in->states);
   free(in->name);
   free(in);
 }
@@ -487,8 +627,13 @@ static crane_instance* crane_get(void* c, const char* function) {
 /* After a trap: the log line, and the instance refuses everything but being freed. */
 static void crane_trapped(crane_instance* in, const char* function) {
   in->trapped = 1;
-  crane_logf(in, "%s: internal error: the FMU's code trapped (%s); this instance refuses every call but being freed",
-             function, crane_rt_trap_message(in->target.trap));
+  if (in->panic[0] != '\0') {
+    crane_logf(in, "%s: internal error (panic): %s; the FMU's code trapped, and this instance refuses every call but being freed",
+               function, in->panic);
+  } else {
+    crane_logf(in, "%s: internal error: the FMU's code trapped (%s); this instance refuses every call but being freed",
+               function, crane_rt_trap_message(in->target.trap));
+  }
 }
 
 /* Adds `count` elements of `size` bytes, 8-aligned, to `total`; 0 when too large. */
@@ -642,6 +787,9 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
         if !matches!(k, Kind::Instance | Kind::Value(_)) {
             let _ = writeln!(c, "  uint32_t m_{} = 0;", p.name);
         }
+        if *k == Kind::StateInOut {
+            let _ = writeln!(c, "  uint32_t given_{} = 0;", p.name);
+        }
     }
     if loops {
         c.push_str("  size_t i;\n");
@@ -673,7 +821,7 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
     } else if frees {
         let _ = writeln!(
             c,
-            "  in = (crane_instance*){instance};\n  if (in == NULL || in->magic != CRANE_MAGIC) {{\n    return;\n  }}\n  if (in->trapped) {{\n    crane_delete(in);\n    return;\n  }}"
+            "  if (!crane_unregister({instance})) {{\n    return;\n  }}\n  in = (crane_instance*){instance};\n  if (in->trapped) {{\n    crane_delete(in);\n    return;\n  }}"
         );
     } else {
         let _ = writeln!(
@@ -793,7 +941,7 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
     if creates {
         let _ = writeln!(
             c,
-            "  if (result == 0) {{\n    crane_delete(in);\n    return NULL;\n  }}\n  in->component = result;\n  return in;\n}}\n"
+            "  if (result == 0) {{\n    crane_delete(in);\n    return NULL;\n  }}\n  in->component = result;\n  crane_register(in);\n  return in;\n}}\n"
         );
     } else {
         let status = if standard == Standard::Fmi2 {
@@ -892,12 +1040,12 @@ fn copy_in(c: &mut String, p: &Param, k: &Kind) {
             let _ = e;
         }
         Kind::State => {
-            let _ = writeln!(c, "  m_{n} = (uint32_t)(uintptr_t){n};");
+            let _ = writeln!(c, "  m_{n} = crane_state_handle(in, {n});");
         }
         Kind::StateInOut => {
             let _ = writeln!(
                 c,
-                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 8;\n    crane_put_u32(in, m_{n}, (uint32_t)(uintptr_t)*{n});\n  }}"
+                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 8;\n    given_{n} = crane_state_handle(in, *{n});\n    crane_put_u32(in, m_{n}, given_{n});\n  }}"
             );
         }
         Kind::EventInfo => {
@@ -955,7 +1103,7 @@ fn copy_out(c: &mut String, p: &Param, k: &Kind) {
         Kind::StateInOut => {
             let _ = writeln!(
                 c,
-                "  if ({n} != NULL) {{\n    *{n} = (void*)(uintptr_t)crane_u32(in, m_{n});\n  }}"
+                "  if ({n} != NULL) {{\n    *{n} = crane_state_after(in, *{n}, given_{n}, crane_u32(in, m_{n}), &result);\n  }}"
             );
         }
         Kind::EventInfo => {
