@@ -12,7 +12,7 @@
 #   - the three FMUs linked statically into one host executable, each under
 #     FMI2_FUNCTION_PREFIX=<id>_, every global symbol of each in its FMU's namespace
 #     (<id>_, or wasm2c's Z_<id>Z_ / Z_<id>_ for the module's own);
-#   - FMI 3.0's sources (buildDescription.xml), compiled by both compilers;
+#   - FMI 3.0's sources: the FMI 2.0 FMU's but for the shim, which both compilers take;
 #   - the conformance suite (every function in every state), the fuzzers of both
 #     standards (100,000 calls each) and the panic suite of tests/tests against the
 #     source-built libraries under AddressSanitizer and UndefinedBehaviorSanitizer (gcc
@@ -66,15 +66,25 @@ build() { # NAME CC PLATFORM [--compiler-defaults] FLAGS... : the three FMI 2.0 
   local name=$1 cc=$2 platform=$3 id mode=()
   shift 3
   [ "${1:-}" = --compiler-defaults ] && { mode=(--compiler-defaults); shift; }
+  # The three at once: each FMU's time is its module's one file.
   for id in fmu_plant fmu_controller fmu_panic; do
     "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/$name" --cc "$cc" \
-      --platform "$platform" "${mode[@]}" "${@/#/--flag=}"
+      --platform "$platform" "${mode[@]}" "${@/#/--flag=}" &
   done
+  wait_all
 }
+wait_all() { # waits for every background job; fails if one did
+  local pid failed=0
+  for pid in $(jobs -p); do wait "$pid" || failed=1; done
+  [ "$failed" = 0 ] || { echo "check-sources: a build failed (above)" >&2; exit 1; }
+}
+phase() { echo "== [$((SECONDS - started)) s] $*" >&2; }
+started=$SECONDS
 runs() { # NAME HOST DIR : the platform checks against the native libraries
   (cd tests/python && "$PY" platform_runs.py "$1" ../../target/c-host/host "../../$work/native" \
     "$2" "../../$3" "../../$work/states") | tee -a "$log"
 }
+phase "x86-64: gcc and clang at -O0 and -O2"
 for cc in gcc clang-14; do
   for opt in -O0 -O2; do
     build "$cc$opt" "$cc" linux64 "$opt"
@@ -82,6 +92,7 @@ for cc in gcc clang-14; do
   done
 done
 
+phase "armv7 (gcc) and aarch64 (gcc's defaults) under qemu, and the FMUs' own armv7 binaries"
 build armv7 arm-linux-gnueabihf-gcc aarch32-linux -O2
 arm-linux-gnueabihf-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
   -o "$work/armv7/host" tests/c-host/host.c -ldl -lm
@@ -105,9 +116,13 @@ done
 runs "armv7, the FMUs' own binaries/aarch32-linux (zig cc, glibc 2.17), under qemu-arm" \
   "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/shipped-armv7"
 
+phase "one static executable"
 # One executable: every FMU's archive, each under its prefix.
 for id in fmu_plant fmu_controller fmu_panic; do
-  "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/static" --cc gcc --flag=-O2 --static
+  "$PY" tests/python/source_build.py "$out/$id.fmu" "$work/static" --cc gcc --flag=-O2 --static &
+done
+wait_all
+for id in fmu_plant fmu_controller fmu_panic; do
   foreign=$(nm -g --defined-only "$work/static/$id/lib$id.a" | awk 'NF == 3 { print $3 }' | grep -v -e "^${id}_" -e "^Z_${id}Z_" -e "^Z_${id}_" || true)
   if [ -n "$foreign" ]; then
     echo "check-sources: lib$id.a defines names outside its namespace (${id}_, Z_${id}Z_, Z_${id}_):" $foreign | tee -a "$log" >&2
@@ -122,18 +137,29 @@ gcc -O2 -Wall -Wextra -Werror -DCRANE_STATIC_FMUS -ImodelDescription/headers -o 
 runs "one static executable of the three FMUs (gcc -O2, FMI2_FUNCTION_PREFIX)" \
   "../../$work/static/host" "$work/static"
 
-# FMI 3.0: the buildDescription.xml builds with both compilers.
-for cc in gcc clang-14; do
-  for id in fmu_plant fmu_controller; do
-    if "$PY" tests/python/source_build.py "$out/fmi3/$id.fmu" "$work/fmi3-$cc" --cc "$cc" \
-      --platform x86_64-linux --flag=-O2; then
-      echo "fmi3 sources: 1 passed, 0 failed" >> "$log"
+# FMI 3.0: its sources are the FMI 2.0 FMU's but for the shim (the same module and
+# runtime, compiled above); the shim of fmi3.c compiles clean with both compilers (the
+# whole build from buildDescription.xml: fmpy and fmi-bd2cmake in
+# tests/python/test_source_fmus.py).
+for id in fmu_plant fmu_controller; do
+  rm -rf "$work/fmi3/$id" && mkdir -p "$work/fmi3/$id"
+  unzip -q "$out/fmi3/$id.fmu" 'sources/*' -d "$work/fmi3/$id"
+  same=1
+  for f in "$id.c" "$id.h" crane_rt.c wasm-rt.h crane_rt_config.h; do
+    unzip -p "$out/$id.fmu" "sources/$f" | cmp -s - "$work/fmi3/$id/sources/$f" || same=0
+  done
+  echo "fmi3 sources of $id: the FMI 2.0 FMU's but for the shim: $same passed, $((1 - same)) failed" | tee -a "$log"
+  for cc in gcc clang-14; do
+    if "$cc" -std=c99 -pedantic -Wall -Werror -O2 -I"$work/fmi3/$id/sources" -ImodelDescription/headers \
+      -c "$work/fmi3/$id/sources/fmi3.c" -o "$work/fmi3/$id/fmi3-$cc.o"; then
+      echo "fmi3 shim of $id ($cc): 1 passed, 0 failed" >> "$log"
     else
-      echo "fmi3 sources: 0 passed, 1 failed" >> "$log"
+      echo "fmi3 shim of $id ($cc): 0 passed, 1 failed" >> "$log"
     fi
   done
 done
 
+phase "the black-box suites under ASan and UBSan"
 # The black-box suites against the sanitized source builds (the FMUs' own packing, the
 # library replaced: tests/python/source_build.py --into-fmu).
 san=target/source-sanitized
@@ -143,28 +169,38 @@ sanitize=(--flag=-O1 --flag=-g --flag=-fno-omit-frame-pointer
 for id in fmu_plant fmu_controller fmu_panic; do
   dest=$san/fmu/$id.fmu
   [ "$id" = fmu_panic ] && dest=$san/fmu-test/$id.fmu
-  "$PY" tests/python/source_build.py "$out/$id.fmu" "$san/build" --cc gcc "${sanitize[@]}" --into-fmu "$dest"
+  "$PY" tests/python/source_build.py "$out/$id.fmu" "$san/build" --cc gcc "${sanitize[@]}" --into-fmu "$dest" &
   [ "$id" = fmu_panic ] && continue
   "$PY" tests/python/source_build.py "$out/fmi3/$id.fmu" "$san/build3" --cc gcc --platform x86_64-linux \
-    "${sanitize[@]}" --into-fmu "$san/fmu/fmi3/$id.fmu"
+    "${sanitize[@]}" --into-fmu "$san/fmu/fmi3/$id.fmu" &
 done
+wait_all
 suites=(conformance fuzz fuzz3 panic)
-built=$(cargo test -p crane-fmu-tests "${suites[@]/#/--test=}" --no-run 2>&1 | tee /dev/stderr)
+# --workspace: the features cargo test built with (a -p selection rebuilds the tree).
+built=$(cargo test --workspace "${suites[@]/#/--test=}" --no-run 2>&1)
+echo "$built" >&2
 preload="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)"
-for suite in "${suites[@]}"; do
+sanitized() { # SUITE: one suite against the sanitized builds, its result into $work/SUITE.result
+  local suite=$1 bin
   bin=$(grep -o "(target/debug/deps/$suite-[0-9a-f]*)" <<<"$built" | tr -d '()')
-  [ -x "$bin" ] || { echo "check-sources: the $suite suite was not built" >&2; exit 1; }
-  echo "== $suite against the sanitized source builds" >&2
+  [ -x "$bin" ] || { echo "sanitized $suite (not built): 0 passed, 1 failed" > "$work/$suite.result"; return; }
   # Its own result line counts; a sanitizer finding aborts the process (exit non-zero).
-  if CRANE_FMU_DIR=$PWD/$san/fmu CRANE_FMU_FROM_SOURCES=1 LD_PRELOAD=$preload ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
-    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 "$bin" 2>&1 | tee "$work/$suite.log"; then
+  if CRANE_FMU_DIR=$PWD/$san/fmu CRANE_FMU_FROM_SOURCES=1 LD_PRELOAD=$preload \
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$bin" > "$work/$suite.log" 2>&1; then
     awk -v s="$suite" '/^test result:/ { printf "sanitized %s: %d passed, %d failed\n", s, $4, $6 }' \
-      "$work/$suite.log" | tail -n 1 >> "$log"
+      "$work/$suite.log" | tail -n 1 > "$work/$suite.result"
   else
-    echo "sanitized $suite: 0 passed, 1 failed" >> "$log"
-    grep -m 5 -e "Sanitizer" -e "runtime error" "$work/$suite.log" >&2 || true
+    echo "sanitized $suite (its log: $work/$suite.log): 0 passed, 1 failed" > "$work/$suite.result"
   fi
+}
+for suite in "${suites[@]}"; do sanitized "$suite" & done
+wait
+for suite in "${suites[@]}"; do
+  cat "$work/$suite.result" | tee -a "$log"
+  grep -a -m 5 -e "Sanitizer" -e "runtime error" -e "panicked" "$work/$suite.log" >&2 || true
 done
 
+phase "done"
 awk '/: [0-9]+ passed, [0-9]+ failed$/ { n = split($0, w, " "); p += w[n - 3]; f += w[n - 1] }
      END { printf "source FMUs: %d passed, %d failed\n", p, f; exit f > 0 }' "$log"

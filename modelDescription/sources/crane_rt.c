@@ -4,14 +4,15 @@
  * Clang, MSVC); elsewhere, one per program, and each FMU's instances must then be
  * called from one thread at a time. */
 #include <stdarg.h>
-#include <stdio.h>
 
 #include "wasm-rt.h"
 
-#if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L && !defined(__STDC_NO_THREADS__)
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(_WIN32)
+/* One word of static TLS: initial-exec, no __tls_get_addr call on every entry of a
+ * shared library (the loader's surplus holds it). */
+#define CRANE_RT_THREAD_LOCAL __thread __attribute__((tls_model("initial-exec")))
+#elif defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L && !defined(__STDC_NO_THREADS__)
 #define CRANE_RT_THREAD_LOCAL _Thread_local
-#elif defined(__GNUC__) || defined(__clang__)
-#define CRANE_RT_THREAD_LOCAL __thread
 #elif defined(_MSC_VER)
 #define CRANE_RT_THREAD_LOCAL __declspec(thread)
 #else

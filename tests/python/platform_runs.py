@@ -13,6 +13,7 @@ Usage: python platform_runs.py NAME "HOST..." DIR "OTHER_HOST..." OTHER_DIR WORK
   the platform NAME (e.g. "wine64 host.exe"); WORK a directory for the state files.
 """
 
+import re
 import shlex
 import subprocess
 import sys
@@ -59,7 +60,7 @@ def main(name, host, build, other, other_build, work):
             ((host, build, "this machine"), (other, other_build, name)),
             ((other, other_build, name), (host, build, "this machine")),
         ):
-            state = work / f"{case}-{method}-{label_a.replace(' ', '_')}.state"
+            state = work / f"{case}-{method}-{re.sub(r'[^A-Za-z0-9.-]+', '_', label_a)}.state"
             run(first, first_build, ["--split", str(SPLIT), "--save", str(state)], values)
             resumed = run(second, second_build, ["--split", str(SPLIT), "--load", str(state)], values)
             same = resumed == whole

@@ -418,6 +418,9 @@ struct Z_crane_instance_t {
   char panic[400];
   /* The next live instance (the registry FreeInstance looks in). */
   struct Z_crane_instance_t* next;
+  /* The module's scratch buffer (crane_scratch): where it is and how large, asked again
+   * only when a call needs more (it moves only when it grows). */
+  uint32_t scratch_at, scratch_size;
 };
 typedef struct Z_crane_instance_t crane_instance;
 
@@ -648,6 +651,16 @@ static int crane_reserve(size_t* total, size_t count, size_t size) {
   }
   *total += bytes;
   return 1;
+}
+
+/* The module's address of `total` bytes of scratch (inside a trap target: it may trap
+ * when the module's memory cannot grow). */
+static uint32_t crane_scratch(crane_instance* in, size_t total) {
+  if (total > in->scratch_size || in->scratch_at == 0) {
+    in->scratch_at = Z_@ID@Z_crane_scratch(&in->module, (u32)(total == 0 ? 8 : total));
+    in->scratch_size = (uint32_t)(total == 0 ? 8 : total);
+  }
+  return in->scratch_at;
 }
 
 static uint8_t* crane_memory(crane_instance* in) {
@@ -907,10 +920,7 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
         let _ = writeln!(c, "  Z_{id}_instantiate(&in->module, in);");
     }
     if scratch {
-        let _ = writeln!(
-            c,
-            "  at = Z_{id}Z_crane_scratch(&in->module, (u32)(total == 0 ? 8 : total));"
-        );
+        let _ = writeln!(c, "  at = crane_scratch(in, total);");
     }
     for (p, k) in f.params.iter().zip(&kinds) {
         copy_in(c, p, k);
