@@ -18,7 +18,9 @@
 //!
 //! The ABI of each standard, and nothing else: [`fmi2`] (types of `fmi2TypesPlatform.h`
 //! and `fmi2FunctionTypes.h`, `fmi2Instantiate`, [`export_fmi2!`]) and [`fmi3`] (the
-//! same for FMI 3.0). These three are the only modules with `unsafe`.
+//! same for FMI 3.0). These three are the only modules with `unsafe`, with `wasm`
+//! (compiled for the source-code FMUs' wasm32 module only: its logger and panic hook as
+//! the module's imports, the scratch buffer of the C shim).
 //!
 //! Unsupported calls (Model Exchange of a Co-Simulation-only model, directional
 //! derivatives, input derivatives, asynchronous steps, FMI 3.0's clocks, event mode of
