@@ -72,12 +72,6 @@ fn shim_file(standard: Standard) -> &'static str {
     }
 }
 
-/// The compiler options the bits need where the C cannot carry the rule itself
-/// (docs/portability.md): none for GCC and Clang in their ISO and GNU modes, which the
-/// sources' pragmas hold; x87 on 32-bit x86 is refused by the sources (compile with
-/// SSE2: `-msse2 -mfpmath=sse`).
-pub const COMPILER_OPTIONS: &str = "";
-
 /// The entries of `sources/` for model `id` under `standard`, in a fixed order.
 pub fn files(
     standard: Standard,
@@ -132,13 +126,11 @@ fn build_description(id: &str, files: &[String]) -> String {
     xml.push_str(&format!(
         "  <BuildConfiguration modelIdentifier=\"{id}\" description=\"Every platform: ISO C99 (GCC, Clang or any C99 compiler; on 32-bit x86 with SSE2 arithmetic)\">\n"
     ));
+    // No compilerOptions: the sources carry the floating-point rules themselves
+    // (wasm-rt.h); what they cannot (clang's -ffp-contract=fast) is in docs/portability.md.
     xml.push_str(&format!(
-        "    <SourceFileSet name=\"{id}\" language=\"C99\""
+        "    <SourceFileSet name=\"{id}\" language=\"C99\">\n"
     ));
-    if !COMPILER_OPTIONS.is_empty() {
-        xml.push_str(&format!(" compilerOptions=\"{COMPILER_OPTIONS}\""));
-    }
-    xml.push_str(">\n");
     for f in files {
         xml.push_str(&format!("      <SourceFile name=\"{f}\"/>\n"));
     }

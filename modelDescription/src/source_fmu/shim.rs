@@ -188,6 +188,18 @@ impl Elem {
     }
 }
 
+/// The bytes of scratch a parameter of fixed size takes (8-aligned): one value out, an
+/// FMU state's handle, `fmi2EventInfo` (five `int`s and a `double`), the callbacks'
+/// five placeholders.
+fn slot(k: &Kind) -> Option<u32> {
+    match k {
+        Kind::Out(_) | Kind::StateInOut => Some(8),
+        Kind::EventInfo => Some(32),
+        Kind::Callbacks => Some(24),
+        _ => None,
+    }
+}
+
 fn elem(ty: &str) -> Result<Elem, String> {
     let base = ty.trim_start_matches("const ").trim_end_matches('*');
     Ok(match base {
@@ -381,8 +393,7 @@ pub fn render(standard: Standard, id: &str, functions: &[Function]) -> Result<St
 
 /// What every shim has: the instance, the log import, the checks and the scratch
 /// arithmetic.
-const PRELUDE: &str = r#"#include <limits.h>
-#include <stdarg.h>
+const PRELUDE: &str = r#"#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -576,7 +587,7 @@ static void* crane_state_after(crane_instance* in, void* before, uint32_t given,
 
 static int crane_module_ready = 0;
 
-static crane_instance* crane_new(const char* function, const char* name) {
+static crane_instance* crane_new(const char* name) {
   crane_instance* in;
   size_t n;
   const uint16_t one = 1;
@@ -598,7 +609,6 @@ static crane_instance* crane_new(const char* function, const char* name) {
     memcpy(in->name, name, n);
   }
   in->name[n] = '\0';
-  (void)function;
   return in;
 }
 
@@ -811,7 +821,7 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
     // The instance.
     if creates {
         let instance_name = &f.params[0].name;
-        let _ = writeln!(c, "  in = crane_new(\"{name}\", {instance_name});");
+        let _ = writeln!(c, "  in = crane_new({instance_name});");
         let _ = writeln!(c, "  if (in == NULL) {{\n    return NULL;\n  }}");
         for (p, k) in f.params.iter().zip(&kinds) {
             match (k, standard) {
@@ -887,20 +897,11 @@ fn function(c: &mut String, standard: Standard, id: &str, f: &Function) -> Resul
                     );
                 }
             }
-            Kind::Out(e) => {
-                let _ = writeln!(
-                    c,
-                    "  if ({n} != NULL && !crane_reserve(&total, 1, {})) {too_many}",
-                    e.module_size()
-                );
+            k => {
+                if let Some(bytes) = slot(k) {
+                    let _ = writeln!(c, "  if (!crane_reserve(&total, 1, {bytes})) {too_many}");
+                }
             }
-            Kind::StateInOut | Kind::Callbacks => {
-                let _ = writeln!(c, "  if (!crane_reserve(&total, 5, 4)) {too_many}");
-            }
-            Kind::EventInfo => {
-                let _ = writeln!(c, "  if (!crane_reserve(&total, 1, 32)) {too_many}");
-            }
-            _ => {}
         }
     }
     // Into the module.
@@ -990,6 +991,31 @@ fn get_elem(e: Elem, dst: &str, src: &str) -> String {
 
 fn copy_in(c: &mut String, p: &Param, k: &Kind) {
     let n = &p.name;
+    if let Some(bytes) = slot(k) {
+        let _ = writeln!(
+            c,
+            "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += {bytes};"
+        );
+        match k {
+            Kind::StateInOut => {
+                let _ = writeln!(
+                    c,
+                    "    given_{n} = crane_state_handle(in, *{n});\n    crane_put_u32(in, m_{n}, given_{n});"
+                );
+            }
+            Kind::Callbacks => {
+                // logger, allocateMemory, freeMemory, stepFinished, componentEnvironment:
+                // 1 where the host's is not NULL (the module never calls them).
+                let _ = writeln!(
+                    c,
+                    "    crane_put_u32(in, m_{n}, {n}->logger != NULL);\n    crane_put_u32(in, m_{n} + 4, {n}->allocateMemory != NULL);\n    crane_put_u32(in, m_{n} + 8, {n}->freeMemory != NULL);\n    crane_put_u32(in, m_{n} + 12, {n}->stepFinished != NULL);\n    crane_put_u32(in, m_{n} + 16, 0);"
+                );
+            }
+            _ => {}
+        }
+        c.push_str("  }\n");
+        return;
+    }
     match k {
         Kind::Size => {
             let _ = writeln!(c, "  m_{n} = (uint32_t){n};");
@@ -1042,40 +1068,13 @@ fn copy_in(c: &mut String, p: &Param, k: &Kind) {
             }
             c.push_str("  }\n");
         }
-        Kind::Out(e) => {
-            let _ = writeln!(
-                c,
-                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 8;\n  }}"
-            );
-            let _ = e;
-        }
         Kind::State => {
             let _ = writeln!(c, "  m_{n} = crane_state_handle(in, {n});");
-        }
-        Kind::StateInOut => {
-            let _ = writeln!(
-                c,
-                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 8;\n    given_{n} = crane_state_handle(in, *{n});\n    crane_put_u32(in, m_{n}, given_{n});\n  }}"
-            );
-        }
-        Kind::EventInfo => {
-            let _ = writeln!(
-                c,
-                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 32;\n  }}"
-            );
-        }
-        Kind::Callbacks => {
-            // logger, allocateMemory, freeMemory, stepFinished, componentEnvironment:
-            // 1 where the host's is not NULL (the module never calls them).
-            let _ = writeln!(
-                c,
-                "  if ({n} != NULL) {{\n    m_{n} = at;\n    at += 24;\n    crane_put_u32(in, m_{n}, {n}->logger != NULL);\n    crane_put_u32(in, m_{n} + 4, {n}->allocateMemory != NULL);\n    crane_put_u32(in, m_{n} + 8, {n}->freeMemory != NULL);\n    crane_put_u32(in, m_{n} + 12, {n}->stepFinished != NULL);\n    crane_put_u32(in, m_{n} + 16, 0);\n  }}"
-            );
         }
         Kind::Callback => {
             let _ = writeln!(c, "  m_{n} = {n} != NULL;");
         }
-        Kind::Instance | Kind::Value(_) | Kind::Environment => {}
+        _ => {}
     }
 }
 
