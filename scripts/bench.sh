@@ -27,8 +27,8 @@ echo "nproc: $(nproc)"
 lscpu | grep 'Model name'
 uptime
 
-step "core closed loop: cargo bench -p crane --bench closed_loop"
-cargo bench --quiet -p crane --bench closed_loop 2>&1 | results
+step "core closed loop: cargo bench -p studies --bench closed_loop"
+cargo bench --quiet -p studies --bench closed_loop 2>&1 | results
 medians closed_loop_20s
 medians floor_800k_sincos
 medians plant_step_1ms_10_substeps

@@ -27,7 +27,7 @@ export CARGO_TARGET_DIR=${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/reproducible-t
 (cd "$other" &&
   cargo clean --quiet --target x86_64-unknown-linux-gnu --profile ship -p crane -p fmi-export \
     -p fmu-plant -p fmu-controller -p fmu-panic &&
-  cargo clean --quiet --release -p model-description -p fmu-plant -p fmu-controller -p fmu-panic -p crane \
+  cargo clean --quiet --release -p model-description -p fmu-plant -p fmu-controller -p fmu-panic -p crane -p studies \
     -p fmi-export &&
   scripts/package.sh >/dev/null)
 unset CARGO_TARGET_DIR

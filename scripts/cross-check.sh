@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PY=$(scripts/python-env.sh tests)
-cargo run --quiet --release -p crane --bin reference -- target/reference
+cargo run --quiet --release -p studies --bin reference -- target/reference
 . scripts/tools-profile.sh
 build_tools run-fmu
 "$PY" tests/python/cross_check.py target/cross-check "$tools_dir"/run-fmu "$@"

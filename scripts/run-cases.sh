@@ -10,5 +10,5 @@ out=${1:-out}
 
 PY=$(scripts/python-env.sh main)
 scripts/package.sh
-cargo run --quiet --release -p crane --bin reference -- target/reference
+cargo run --quiet --release -p studies --bin reference -- target/reference
 "$PY" tests/python/run_cases.py "$out"

@@ -63,11 +63,11 @@ if $quick; then
   cargo fmt --all -- --check
   step "cargo clippy --all-targets --all-features -- -D warnings"
   cargo clippy --workspace --all-targets --all-features -- -D warnings
-  step "unit and in-process tests (crane, fmi-export, the model crates, the packer; the house)"
+  step "unit and in-process tests (crane, studies, fmi-export, the model crates, the packer; the house)"
   echo "skipped: packing_twice_gives_the_bytes_of_the_shipped_fmu (compares with the packed" \
     "target/fmu, which --quick does not build), the black-box suites of tests/ and pytest (they load" \
     "the packed FMUs): scripts/test.sh without --quick runs them"
-  cargo test -q -p crane -p fmi-export -p fmu-plant -p fmu-controller -p model-description -- \
+  cargo test -q -p crane -p studies -p fmi-export -p fmu-plant -p fmu-controller -p model-description -- \
     --skip packing_twice_gives_the_bytes_of_the_shipped_fmu 2>&1 | tee "$log"
   cargo test -q -p crane-fmu-tests --test imports 2>&1 | tee -a "$log"
   step "done (--quick)"
@@ -94,7 +94,7 @@ step "the main job on a bare machine: no importer in its build, libclang hidden"
 # What the main job builds (the FMU libraries, their packing binaries, crane's reference
 # runner) must not pull the fmi importer, whose bindgen needs libclang.
 graph=$(cargo tree -e normal,build --prefix none -p fmu-plant -p fmu-controller -p fmu-panic \
-  -p model-description -p crane --features fmu-plant/pack,fmu-controller/pack,fmu-panic/pack)
+  -p model-description -p crane -p studies --features fmu-plant/pack,fmu-controller/pack,fmu-panic/pack)
 if grep -E '^(fmi|fmi-sys|bindgen|clang-sys) ' <<<"$graph"; then
   echo "the main job's build pulls the fmi importer (above)" >&2
   exit 1
@@ -109,7 +109,7 @@ cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 step "package the FMUs (portable; the main job built them), write the reference runner's results"
 scripts/package.sh
-cargo run --quiet --release -p crane --bin reference -- target/reference
+cargo run --quiet --release -p studies --bin reference -- target/reference
 
 step "the documentation in a real browser: both FMUs' pages and the main job's report (Chromium)"
 scripts/check-docs.sh target/main-job

@@ -20,7 +20,7 @@
 //! [`Instance::set`]'s check, the same for both standards.
 
 use crate::Model;
-use crate::table::{Causality, Initial, Value, Variability, Variable};
+use crate::table::{Causality, ContinuousState, Initial, Value, Variability, Variable};
 
 /// The standard an instance was made through.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -189,18 +189,6 @@ impl Call {
             Call::EnterStepMode => false,
         }
     }
-}
-
-/// One continuous state of a Model Exchange model: the table's variable that holds it,
-/// the table's variable of its derivative (`der(…)`), and its nominal value.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContinuousState {
-    /// The state's variable name.
-    pub state: &'static str,
-    /// The derivative's variable name.
-    pub derivative: &'static str,
-    /// The state's nominal value (`fmi…GetNominalsOfContinuousStates`).
-    pub nominal: f64,
 }
 
 /// An instance's simulation state: what `…GetFMUstate` captures.

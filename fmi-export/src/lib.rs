@@ -38,8 +38,7 @@ mod test_model;
 #[cfg(target_family = "wasm")]
 pub mod wasm;
 
-use instance::ContinuousState;
-use table::{ModelInfo, ParameterSet, Variable};
+use table::{ContinuousState, ModelInfo, ParameterSet, Variable};
 
 /// What a model crate provides.
 pub trait Model: Clone + Default + Send + 'static {

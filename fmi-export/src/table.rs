@@ -142,6 +142,18 @@ pub struct ParameterSet<M> {
     pub values: fn() -> M,
 }
 
+/// One continuous state of a Model Exchange model: the table's variable that holds it,
+/// the table's variable of its derivative (`der(…)`), and its nominal value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContinuousState {
+    /// The state's variable name.
+    pub state: &'static str,
+    /// The derivative's variable name.
+    pub derivative: &'static str,
+    /// The state's nominal value (`fmi…GetNominalsOfContinuousStates`).
+    pub nominal: f64,
+}
+
 /// One row of the table.
 #[derive(Debug)]
 pub struct Variable<M> {

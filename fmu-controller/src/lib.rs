@@ -72,10 +72,10 @@ impl Default for ControllerFmu {
 }
 
 impl ControllerFmu {
-    /// The deployable set ([`crane::deployment::deployable`]) on a fresh instance: what
+    /// The deployable set ([`crane::control::presets::deployable`]) on a fresh instance: what
     /// `modelDescription/deployable.ssv` sets (`docs/deployment.md` measures it).
     pub fn deployable() -> Self {
-        let (tde, estimator) = crane::deployment::deployable();
+        let (tde, estimator) = crane::control::presets::deployable();
         Self {
             tde,
             estimator,
@@ -86,8 +86,8 @@ impl ControllerFmu {
 
 impl ControllerFmu {
     /// A set the tuner wrote, as the deployment study runs it
-    /// ([`crane::deployment::TUNED`]; `docs/deployment/tuned/<rig>.ssv` sets the same).
-    pub fn tuned(set: &crane::deployment::Tuned) -> Self {
+    /// ([`crane::control::presets::TUNED`]; `docs/deployment/tuned/<rig>.ssv` sets the same).
+    pub fn tuned(set: &crane::control::presets::Tuned) -> Self {
         let defaults = Self::default();
         Self {
             tde: set.tde,
@@ -786,7 +786,7 @@ mod tests {
     fn the_deployable_instance_computes_what_the_study_measured() {
         let mut fmu = ControllerFmu::deployable();
         fmu.initialize(0.0).unwrap();
-        let mut study = crane::deployment::Candidate::Deployable
+        let mut study = studies::deployment::Candidate::Deployable
             .controller(2)
             .unwrap();
         for k in 0..3000 {

@@ -63,8 +63,8 @@ fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
 #[test]
 fn the_studys_tuned_sets_are_the_tuners_files() {
     use fmi_export::Model;
-    let sets = crane::deployment::TUNED.iter();
-    for (set, spec) in sets.zip(crane::deployment::RIG_SPECS) {
+    let sets = crane::control::presets::TUNED.iter();
+    for (set, spec) in sets.zip(crane::control::presets::TUNED_SPECS) {
         let path = format!(
             "{}/../docs/deployment/tuned/{spec}.ssv",
             env!("CARGO_MANIFEST_DIR")
@@ -77,7 +77,7 @@ fn the_studys_tuned_sets_are_the_tuners_files() {
             assert_eq!(
                 (v.get)(&applied),
                 (v.get)(&study),
-                "{path} and crane::deployment::TUNED differ in {}",
+                "{path} and crane::control::presets::TUNED differ in {}",
                 v.name
             );
         }

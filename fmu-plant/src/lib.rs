@@ -27,7 +27,7 @@
 
 use crane::persist::Persist;
 use crane::plant::{DisturbanceModel, Plant, PlantConfig, PlantOutputs, State};
-use fmi_export::instance::ContinuousState;
+use fmi_export::table::ContinuousState;
 use fmi_export::table::{
     Causality, Initial, ModelInfo, ParameterSet, Type, Value, Variability, Variable,
 };
@@ -88,13 +88,12 @@ impl PlantFmu {
 }
 
 impl PlantFmu {
-    /// The rig of the deployment study's scenario R2 (`crane::deployment`): its sensors
-    /// and drive on a fresh instance, what `modelDescription/rig.ssv` sets.
+    /// The shipped rig ([`crane::rig::presets`]: the deployment study's scenario R2): its
+    /// sensors and drive on a fresh instance, what `modelDescription/rig.ssv` sets.
     pub fn rig() -> Self {
-        let rig = crane::deployment::SCENARIOS[2];
         let mut fmu = Self::default();
-        fmu.config.sensors = rig.sensors;
-        fmu.config.drive = rig.drive;
+        fmu.config.sensors = crane::rig::presets::SENSORS;
+        fmu.config.drive = crane::rig::presets::DRIVE;
         fmu
     }
 }

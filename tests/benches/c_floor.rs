@@ -5,13 +5,13 @@
 //!
 //! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench c_floor`
 
-use crane::paper::Case;
 use crane::plant::Plant;
 use crane_fmu_tests::c_floor::CPlant;
 use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use std::hint::black_box;
+use studies::paper::Case;
 
 const H: f64 = 1e-3;
 const FORCE: f64 = 5.0;

@@ -11,7 +11,6 @@
 //!
 //! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi3_overhead`
 
-use crane::paper::Case;
 use crane::plant::{PlantConfig, State};
 use crane_fmu_tests::fmi3::{import3, set_case, vr3};
 use crane_fmu_tests::{import, vr};
@@ -19,6 +18,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation as _, Common as _, ModelExchange as _};
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _, ModelExchange as _};
 use std::hint::black_box;
+use studies::paper::Case;
 
 const H: f64 = 1e-3;
 const X: [f64; 4] = [0.5, 0.3, 0.02, -0.05];

@@ -8,13 +8,13 @@
 //! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi_overhead`
 
 use crane::control::{Controller, Measurement};
-use crane::paper::{Case, Method};
 use crane::plant::Plant;
 use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use model_description::ssv::Value;
 use std::hint::black_box;
+use studies::paper::{Case, Method};
 
 const H: f64 = 1e-3;
 

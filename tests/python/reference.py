@@ -1,5 +1,5 @@
 """The Rust reference runner's results, written by
-`cargo run --release -p crane --bin reference -- target/reference` (scripts/test.sh and
+`cargo run --release -p studies --bin reference -- target/reference` (scripts/test.sh and
 scripts/run-cases.sh run it): the expected values of the Python suite."""
 
 import csv
@@ -14,7 +14,7 @@ def _require(path):
     if not path.exists():
         # A plain error, not pytest.fail: the main job (without pytest) reads these too.
         raise FileNotFoundError(
-            f"{path} is missing: run cargo run --release -p crane --bin reference -- target/reference"
+            f"{path} is missing: run cargo run --release -p studies --bin reference -- target/reference"
         )
     return path
 

@@ -93,9 +93,14 @@ def test_each_library_has_an_sbom_of_what_is_linked_into_it(dist, crate):
     assert bom["bomFormat"] == "CycloneDX"
     assert bom["metadata"]["component"]["name"] == crate
     names = {c["name"] for c in bom["components"]}
-    assert {"crane", "fmi-export", "libm", "nalgebra"} <= names
-    # The packing feature's tools are not linked into the library.
-    assert not names & {"model-description", "quick-xml", "zip"}
+    # Exactly what cargo links into the library: its normal dependencies, transitively.
+    tree = subprocess.run(
+        ["cargo", "tree", "-e", "normal", "-p", crate, "--prefix", "none"],
+        cwd=ROOT, capture_output=True, text=True, check=True)
+    linked = {line.split()[0] for line in tree.stdout.splitlines() if line.strip()} - {crate}
+    assert names == linked == {"crane", "fmi-export", "libm"}
+    # Neither the studies' nalgebra nor the packing feature's tools.
+    assert not names & {"nalgebra", "studies", "model-description", "quick-xml", "zip"}
 
 
 def test_the_packer_refuses_a_binary_for_another_platform(tmp_path):

@@ -252,7 +252,7 @@ def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_completes(tmp_path):
 def test_variant_axes_match_the_deployment_study_bit_for_bit(tmp_path):
     """The shipped study's axes (studies/robustness.toml: laws and sensing scenarios as
     bundles of values, R3 at its own step) at the nominal load: the deployable set's rows
-    and every law's R0 rows equal docs/deployment/map.csv, which crane::deployment wrote
+    and every law's R0 rows equal docs/deployment/map.csv, which studies::deployment wrote
     without any FMU."""
     import csv
     import tomllib

@@ -120,7 +120,7 @@ mod tests {
                 theta: 0.3,
                 omega: 0.4,
             },
-            ..crane::paper::Case::Nominal.plant()
+            ..studies::paper::Case::Nominal.plant()
         };
         let mut plant = Plant::new(config).unwrap();
         let mut c = CPlant::new(config.params, config.initial, config.h_max);

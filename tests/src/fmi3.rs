@@ -3,11 +3,11 @@
 //! and the plant for Model Exchange (integrated by [`crate::model_exchange`]).
 
 use crate::{COUPLING, Run, Sample, check, law_and_epsilon};
-use crane::paper::{Case, Method};
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::instance::{InstanceCS, InstanceME};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
 use fmi::traits::FmiImport;
+use studies::paper::{Case, Method};
 
 /// Opens `target/fmu/fmi3/<id>.fmu`; panics with the fix when it is missing or stale.
 pub fn import3(id: &str) -> Fmi3Import {

@@ -14,13 +14,13 @@ pub mod model_exchange;
 pub mod standalone;
 pub mod standard;
 
-use crane::paper::{Case, Method};
 use crane::plant::DisturbanceModel;
 use crane::runner::Coupling;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use std::path::PathBuf;
+use studies::paper::{Case, Method};
 
 /// Where `scripts/package.sh` writes the FMUs; `CRANE_FMU_DIR` (absolute) when set, a
 /// folder laid out the same way (the test-only FMU in `../fmu-test/` beside it): the

@@ -4,8 +4,8 @@
 //! force held over each communication step.
 
 use crate::check;
-use crane::paper::Case;
 use fmi::fmi2::instance::{Common, InstanceME, ModelExchange};
+use studies::paper::Case;
 
 /// What the integrator asks of a Model Exchange instance of the plant.
 pub trait Integrand {

@@ -2,11 +2,11 @@
 //! 16 case × law runs give the reference runner's metrics exactly, bad tables are refused
 //! before anything runs with every problem named, and a failing point keeps its row.
 
-use crane::paper::{Case, Method};
 use crane::plant::DisturbanceModel;
 use crane::runner::Coupling;
 use crane_fmu_tests::batch::{Batch, Settings};
 use crane_fmu_tests::{Fmus, law_and_epsilon};
+use studies::paper::{Case, Method};
 
 const KEYS: [&str; 5] = [
     "plant.m",
@@ -51,7 +51,7 @@ fn the_paper_cases_give_the_reference_runners_metrics_exactly() {
                 &values,
                 &settings,
             );
-            let reference = crane::paper::simulate(case, method, Coupling::GaussSeidel)
+            let reference = studies::paper::simulate(case, method, Coupling::GaussSeidel)
                 .unwrap()
                 .metrics;
             let what = format!("{} / {}", case.name(), method.name());

@@ -3,9 +3,9 @@
 //! again works; one loaded library serves 8 threads that instantiate, step and free at
 //! once.
 
-use crane::paper::{Case, H, Method};
 use crane::runner::Coupling;
 use crane_fmu_tests::closed_loop;
+use studies::paper::{Case, H, Method};
 
 const STEPS: usize = 2_000;
 

@@ -2,11 +2,11 @@
 //! bit against the FMI 2.0 one for every case × method; and the plant's Model Exchange
 //! interface, FMI 3.0 and FMI 2.0, under an importer's own integrator.
 
-use crane::paper::{Case, Method};
 use crane::runner::Coupling;
 use crane_fmu_tests::fmi3::{closed_loop3, plant_me3};
 use crane_fmu_tests::model_exchange::{Scheme, integrate, plant_me2};
 use crane_fmu_tests::{Run, closed_loop};
+use studies::paper::{Case, Method};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 20_000;

@@ -4,9 +4,9 @@
 //! records (the plant's `x, v, theta, omega, F_applied` at `t_0 … t_N`, the controller's
 //! `F` at `t_0 … t_{N−1}`) equal with `==`.
 
-use crane::paper::{Case, H, Method, STEPS};
 use crane::runner::Coupling;
 use crane_fmu_tests::{Fmus, closed_loop_with};
+use studies::paper::{Case, H, Method, STEPS};
 
 /// The first sample where the FMU loop and the core runner differ, if any.
 fn first_difference(fmus: &Fmus, case: Case, method: Method, coupling: Coupling) -> Option<String> {

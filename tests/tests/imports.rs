@@ -46,14 +46,25 @@ fn module_of(src: &Path, file: &Path) -> Module {
     parts
 }
 
-/// The code of a file: before its first `#[cfg(test)]`, without comments.
+/// The code of a file without comments and without its `#[cfg(test)]` items: the item
+/// after each such line, one line (`mod test_model;`) or a braced block (`mod tests { … }`)
+/// to the brace that closes it.
 fn code(text: &str) -> String {
     let mut out = String::new();
-    for line in text.lines() {
-        if line.trim() == "#[cfg(test)]" {
-            break;
-        }
+    let mut lines = text.lines();
+    while let Some(line) = lines.next() {
         let line = line.split_once("//").map_or(line, |(code, _)| code);
+        if line.trim() == "#[cfg(test)]" {
+            let mut depth = 0i64;
+            for item in lines.by_ref() {
+                let item = item.split_once("//").map_or(item, |(code, _)| code);
+                depth += item.matches('{').count() as i64 - item.matches('}').count() as i64;
+                if depth <= 0 && (item.contains('}') || item.trim_end().ends_with(';')) {
+                    break;
+                }
+            }
+            continue;
+        }
         out.push_str(line);
         out.push('\n');
     }
@@ -83,7 +94,14 @@ fn paths_after(code: &str, head: &str) -> Vec<Vec<String>> {
                 found.push(segments(entry.trim()));
             }
         } else {
-            found.push(segments(rest));
+            let path = segments(rest);
+            let len =
+                path.iter().map(String::len).sum::<usize>() + 2 * path.len().saturating_sub(1);
+            // `$crate::name!`: an exported macro, at the root by `#[macro_export]` wherever
+            // it is written; invoking it names the file that defines it, not the root.
+            if !rest[len..].starts_with('!') {
+                found.push(path);
+            }
         }
     }
     found
@@ -184,21 +202,22 @@ fn cycle(graph: &BTreeMap<Module, BTreeSet<Module>>) -> Option<Vec<Module>> {
         .find_map(|m| visit(m, graph, &mut Vec::new(), &mut done))
 }
 
-/// The workspace's crates: their directory and `src`.
-fn workspace_crates() -> Vec<(&'static str, PathBuf)> {
+/// The workspace's crates (the root `Cargo.toml`'s `members`): their directory and `src`.
+fn workspace_crates() -> Vec<(String, PathBuf)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    [
-        "crane",
-        "fmi-export",
-        "fmu-plant",
-        "fmu-controller",
-        "modelDescription",
-        "tests",
-        "tests/fmu-panic",
-    ]
-    .iter()
-    .map(|c| (*c, root.join(c).join("src")))
-    .collect()
+    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).expect("the root Cargo.toml");
+    let members = manifest
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("members = ["))
+        .expect("a one-line `members = [...]` in the root Cargo.toml");
+    let crates: Vec<(String, PathBuf)> = members
+        .split('"')
+        .skip(1)
+        .step_by(2)
+        .map(|c| (c.to_string(), root.join(c).join("src")))
+        .collect();
+    assert!(crates.len() >= 8, "members: {crates:?}");
+    crates
 }
 
 #[test]
@@ -258,6 +277,23 @@ fn the_checker_sees_a_loop_through_super_and_one_through_a_child() {
     );
     let (p, c) = (module(&["p"]), module(&["p", "c"]));
     assert_eq!(cycle(&imports(&src)), Some(vec![p.clone(), c, p]));
+    // Code after a test-only item is still code: the root's use of a child after
+    // `#[cfg(test)] mod t;`, and the child's of the root: (root) → a → (root).
+    let src = tree(
+        "after-test-item",
+        &[
+            (
+                "lib.rs",
+                "mod a;\n#[cfg(test)]\nmod t;\nuse a::f;\npub fn g() {}\n",
+            ),
+            ("a.rs", "pub fn f() { crate::g() }\n"),
+            ("t.rs", "\n"),
+        ],
+    );
+    assert_eq!(
+        cycle(&imports(&src)),
+        Some(vec![module(&[]), module(&["a"]), module(&[])])
+    );
     // Declarations, comments and test code name nothing: no loop.
     let src = tree(
         "none",
@@ -274,5 +310,9 @@ fn the_checker_sees_a_loop_through_super_and_one_through_a_child() {
     assert_eq!(
         paths_after("use crate::{x::y, z};", "crate"),
         vec![module(&["x", "y"]), module(&["z"])]
+    );
+    assert_eq!(
+        paths_after("$crate::table::f($crate::field!(x))", "crate"),
+        vec![module(&["table", "f"])]
     );
 }

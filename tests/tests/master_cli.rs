@@ -1,9 +1,9 @@
 //! The native master binary prints the metrics of the core runner for the same run, and
 //! refuses unknown arguments with a usage message.
 
-use crane::paper::{Case, Method, simulate};
 use crane::runner::Coupling;
 use std::process::Command;
+use studies::paper::{Case, Method, simulate};
 
 #[test]
 fn native_master_prints_the_runner_metrics() {

@@ -14,6 +14,7 @@
 
 mod estimator;
 mod lei;
+pub mod presets;
 mod sampling;
 mod tde_smc;
 mod wu;

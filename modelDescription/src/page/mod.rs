@@ -15,8 +15,6 @@ pub mod plot;
 
 use crate::ssv::{changed, describe};
 use crate::variable::{start, unit_of};
-use crane::paper::{Case, Method};
-use crane::reproduction::is_gap;
 use crane::runner::Coupling;
 use fmi_export::Model;
 use fmi_export::table::{Causality, Type, Value, Variable};
@@ -24,6 +22,8 @@ use html::{base64, escape};
 use plot::{Panel, Series};
 use std::fmt::Write;
 use std::path::Path;
+use studies::paper::{Case, Method};
+use studies::reproduction::is_gap;
 
 /// The generated documentation of an FMU: its page and its icon.
 #[derive(Debug)]
@@ -423,7 +423,7 @@ fn reproduction() -> Result<String, String> {
     for case in Case::ALL {
         for method in Method::ALL {
             let outcome =
-                crane::paper::simulate(case, method, Coupling::GaussSeidel).map_err(|f| {
+                studies::paper::simulate(case, method, Coupling::GaussSeidel).map_err(|f| {
                     format!(
                         "{} {}: {} at t = {} s",
                         case.name(),

@@ -15,13 +15,13 @@
 //!   parameter values, instantiated, set, run, freed, its metrics computed), FMUs
 //!   imported once.
 
-use crane::paper::{Case, H, Method, STEPS};
 use crane::plant::Plant;
 use crane::runner::{Coupling, run};
 use crane_fmu_tests::batch::{Batch, Settings};
 use crane_fmu_tests::{Fmus, closed_loop, closed_loop_with};
 use std::hint::black_box;
 use std::time::Instant;
+use studies::paper::{Case, H, Method, STEPS};
 
 const CASE: Case = Case::Nominal;
 const METHOD: Method = Method::ProposedReproduced;

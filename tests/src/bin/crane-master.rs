@@ -6,9 +6,9 @@
 //! with case ∈ nominal, light-short, heavy-long, disturbed and method ∈ proposed_eps0.1,
 //! proposed_eps4, wu, lei. The FMUs come from `target/fmu` (`scripts/package.sh`).
 
-use crane::paper::{Case, H, Method, STEPS};
 use crane::runner::Coupling;
 use std::fmt::Write;
+use studies::paper::{Case, H, Method, STEPS};
 
 fn parse(args: &[String]) -> Result<(Case, Method, Coupling, Option<String>), String> {
     let [case, method, coupling, rest @ ..] = args else {

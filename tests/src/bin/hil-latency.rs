@@ -9,10 +9,10 @@
 //! `cargo run --release -p crane-fmu-tests --bin hil-latency -- [--steps N]`
 //! (N = 1,000,000 by default, 1,000 s simulated; the FMUs from `scripts/package.sh`).
 
-use crane::paper::{Case, H, Method};
 use crane_fmu_tests::{Coupled, Fmus};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use std::time::Instant;
+use studies::paper::{Case, H, Method};
 
 fn parse(args: &[String]) -> Result<usize, String> {
     match args {

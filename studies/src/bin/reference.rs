@@ -9,13 +9,13 @@
 //! - `<dir>/metrics.csv`: the metrics of every run of the paper;
 //! - `<dir>/paper.csv`: the paper's published values (Tables 1 and 2).
 //!
-//! `cargo run --release -p crane --bin reference -- <dir>`
+//! `cargo run --release -p studies --bin reference -- <dir>`
 
-use crane::deployment;
-use crane::paper::{self, Case, Method, Published};
 use crane::plant::Plant;
 use crane::runner::{self, Coupling, Trace};
 use std::fmt::Write;
+use studies::deployment;
+use studies::paper::{self, Case, Method, Published};
 
 /// File-name form of a method.
 fn method_id(m: Method) -> &'static str {

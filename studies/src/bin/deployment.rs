@@ -1,12 +1,12 @@
-//! The deployment study (`crane::deployment`): the controllers on a rig, over the load
-//! map. `cargo run --release -p crane --bin deployment` writes `docs/deployment.md`, its
+//! The deployment study (`studies::deployment`): the controllers on a rig, over the load
+//! map. `cargo run --release -p studies --bin deployment` writes `docs/deployment.md`, its
 //! figures and `docs/deployment/map.csv`; `-- --check` only compares them with the
 //! committed files.
 
 use std::path::PathBuf;
 
 fn main() {
-    let (text, files) = crane::deployment::report::report();
+    let (text, files) = studies::deployment::report::report();
     let docs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs");
     let mut all = vec![(docs.join("deployment.md"), text)];
     all.extend(
@@ -22,7 +22,7 @@ fn main() {
             .collect();
         if !stale.is_empty() {
             eprintln!(
-                "stale: {}: run `cargo run --release -p crane --bin deployment`",
+                "stale: {}: run `cargo run --release -p studies --bin deployment`",
                 stale.join(", ")
             );
             std::process::exit(1);

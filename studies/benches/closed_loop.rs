@@ -1,16 +1,16 @@
 //! One 20 s closed loop at 1 ms (20,000 steps, 10 RK4 sub-steps each), TDE-SMC on the
 //! nominal crane, Gauss–Seidel coupling; and one plant step alone.
 //!
-//! `cargo bench -p crane --bench closed_loop` prints the medians; the cost per RK4
+//! `cargo bench -p studies --bench closed_loop` prints the medians; the cost per RK4
 //! sub-step is the closed-loop median / 200,000. `floor_800k_sincos` measures, in the
 //! same run, the 4 × 200,000 `sin_cos` evaluations that any RK4 of this crane needs:
 //! the compute floor the closed loop is compared against.
 
-use crane::paper::{Case, H, Method, STEPS};
 use crane::plant::Plant;
 use crane::runner::{Coupling, run};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use studies::paper::{Case, H, Method, STEPS};
 
 fn closed_loop(c: &mut Criterion) {
     let mut group = c.benchmark_group("closed_loop_20s");

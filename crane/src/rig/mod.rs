@@ -35,6 +35,8 @@
 //! sub-step that a switch of it crosses advances the drive piece by piece
 //! ([`DeadTime`]; the commands in flight are part of the plant's saved state).
 
+pub mod presets;
+
 use crate::error::{Error, finite_input, non_negative};
 use crate::persist::{Persist, take};
 

@@ -4,9 +4,9 @@
 use crane::control::{
     ControlOutput, ForceSource, Law, TdeSmc, TdeSmcParams, Wu, WuParams, WuReading,
 };
-use crane::paper::{Case, Method, Outcome, simulate, simulate_with};
 use crane::runner::Coupling;
 use crane::trajectory::TrajectoryParams;
+use studies::paper::{Case, Method, Outcome, simulate, simulate_with};
 
 fn proposed(epsilon: f64, lambda: f64, force_source: ForceSource) -> Law {
     let params = TdeSmcParams {

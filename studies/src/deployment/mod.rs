@@ -3,7 +3,7 @@
 //! sensors, `R2` as R1 behind a lagging, saturating drive, `R3` as R2 sampled at 10 ms)
 //! over the load map `m ∈ {1 … 40} kg × L ∈ {0.5 … 3} m` with the paper's friction and
 //! drag, for three controllers: the paper's law (ϵ = 4), the deployable set
-//! ([`deployable`], shipped as `modelDescription/deployable.ssv`) and Wu et al.
+//! ([`crane::control::presets::deployable`], shipped as `modelDescription/deployable.ssv`) and Wu et al.
 //!
 //! A rig without velocity sensors gives a law that needs `ẋ`, `θ̇` the backward
 //! differences of the measured positions; a law with an estimator ignores them. The
@@ -12,17 +12,19 @@
 //! Four harsher rigs ([`RIGS`], `R4` … `R7`, the specs `studies/rigs/*.toml` of the
 //! tuner) add drives that lag 20–100 ms with dead time, that saturate at 100–150 N and
 //! report no force, cheap sensors, velocity sensors and steps of 2–5 ms; on them the
-//! tuner's set for each rig ([`TUNED`], `docs/deployment/tuned/<rig>.ssv`) runs beside
+//! tuner's set for each rig ([`crane::control::presets::TUNED`], `docs/deployment/tuned/<rig>.ssv`) runs beside
 //! the three controllers.
 
-use crate::control::{
-    ControlOutput, Controller, Estimator, EstimatorChoice, EstimatorParams, ForceSource, Law,
-    Limited, Measurement, Observed, Switching, TdeSmc, TdeSmcParams, Wu, WuParams,
+use crane::Error;
+use crane::control::presets::{TUNED, deployable};
+use crane::control::{
+    ControlOutput, Controller, Estimator, EstimatorParams, Law, Limited, Measurement, Observed,
+    TdeSmc, TdeSmcParams, Wu, WuParams,
 };
-use crate::error::Error;
-use crate::plant::{DisturbanceModel, Plant, PlantConfig, State};
-use crate::rig::{DriveParams, SensorParams};
-use crate::trajectory::TrajectoryParams;
+use crane::plant::{DisturbanceModel, Plant, PlantConfig, State};
+use crane::rig::presets::{DRIVE, SENSORS};
+use crane::rig::{DriveParams, SensorParams};
+use crane::trajectory::TrajectoryParams;
 
 pub mod report;
 
@@ -44,23 +46,6 @@ pub struct Scenario {
     pub h: f64,
 }
 
-/// The rig's sensors (R1–R3).
-pub const RIG_SENSORS: SensorParams = SensorParams {
-    x_resolution: 1e-4,
-    theta_resolution: 0.05 * std::f64::consts::PI / 180.0,
-    x_noise: 2e-4,
-    theta_noise: 0.1 * std::f64::consts::PI / 180.0,
-    seed: 2026,
-    ..SensorParams::IDEAL
-};
-
-/// The rig's drive (R2, R3).
-pub const RIG_DRIVE: DriveParams = DriveParams {
-    tau: 5e-3,
-    force_max: 200.0,
-    ..DriveParams::IDEAL
-};
-
 /// The four scenarios of the issue.
 pub const SCENARIOS: [Scenario; 4] = [
     Scenario {
@@ -73,7 +58,7 @@ pub const SCENARIOS: [Scenario; 4] = [
     },
     Scenario {
         name: "R1",
-        sensors: RIG_SENSORS,
+        sensors: SENSORS,
         position_only: true,
         drive: DriveParams::IDEAL,
         reports_force: true,
@@ -81,17 +66,17 @@ pub const SCENARIOS: [Scenario; 4] = [
     },
     Scenario {
         name: "R2",
-        sensors: RIG_SENSORS,
+        sensors: SENSORS,
         position_only: true,
-        drive: RIG_DRIVE,
+        drive: DRIVE,
         reports_force: true,
         h: 1e-3,
     },
     Scenario {
         name: "R3",
-        sensors: RIG_SENSORS,
+        sensors: SENSORS,
         position_only: true,
-        drive: RIG_DRIVE,
+        drive: DRIVE,
         reports_force: true,
         h: 1e-2,
     },
@@ -117,7 +102,7 @@ pub const RIGS: [Scenario; 4] = [
         name: "R5",
         sensors: CHEAP_SENSORS,
         position_only: true,
-        drive: RIG_DRIVE,
+        drive: DRIVE,
         reports_force: true,
         h: 1e-3,
     },
@@ -153,121 +138,11 @@ pub const RIGS: [Scenario; 4] = [
     },
 ];
 
-/// The tuner's set for each of [`RIGS`]: `scripts/tune.sh studies/rigs/<spec>.toml`
-/// wrote `docs/deployment/tuned/<spec>.ssv` (with its report, `<spec>.md`), and these
-/// are its values (a test in `fmu-controller` keeps them equal).
-pub const TUNED: [Tuned; 4] = [
-    // slow-drive
-    Tuned {
-        tde: TdeSmcParams {
-            lambda: 5.0,
-            k_x: 5.0,
-            k: 5.0,
-            tau_n: 0.1,
-            switching: Switching::Saturation,
-            trajectory: TrajectoryParams {
-                epsilon: 4.0,
-                theta_washout: 2.0,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        },
-        estimator: EstimatorParams {
-            choice: EstimatorChoice::Kalman,
-            q_x: 1.0,
-            q_theta: 10.0,
-            sigma_x: 0.00020207259421636903,
-            sigma_theta: 0.0017679295800455401,
-            ..EstimatorParams::MEASURED
-        },
-        f_max: Some(150.0),
-    },
-    // cheap-sensors
-    Tuned {
-        tde: TdeSmcParams {
-            lambda: 3.0,
-            k_x: 5.0,
-            k: 5.0,
-            tau_n: 0.1,
-            switching: Switching::Saturation,
-            trajectory: TrajectoryParams {
-                epsilon: 4.0,
-                theta_washout: 2.0,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        },
-        estimator: EstimatorParams {
-            choice: EstimatorChoice::Kalman,
-            q_x: 1.0,
-            q_theta: 10.0,
-            sigma_x: 0.001010362971081845,
-            sigma_theta: 0.008787941074753138,
-            ..EstimatorParams::MEASURED
-        },
-        f_max: Some(200.0),
-    },
-    // tachometer
-    Tuned {
-        tde: TdeSmcParams {
-            lambda: 5.0,
-            k: 10.0,
-            tau_n: 0.1,
-            switching: Switching::Saturation,
-            force_source: ForceSource::None,
-            trajectory: TrajectoryParams {
-                epsilon: 4.0,
-                theta_washout: 2.0,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        },
-        estimator: EstimatorParams {
-            choice: EstimatorChoice::Kalman,
-            q_x: 1.0,
-            q_theta: 10.0,
-            sigma_x: 0.00020207259421636903,
-            sigma_theta: 0.0017679295800455401,
-            ..EstimatorParams::MEASURED
-        },
-        f_max: Some(100.0),
-    },
-    // harsh
-    Tuned {
-        tde: TdeSmcParams {
-            lambda: 5.0,
-            k_x: 7.0,
-            k: 7.0,
-            tau_n: 0.1,
-            switching: Switching::Saturation,
-            force_source: ForceSource::None,
-            trajectory: TrajectoryParams {
-                epsilon: 4.0,
-                theta_washout: 2.0,
-                ..TrajectoryParams::PAPER
-            },
-            ..TdeSmcParams::PAPER
-        },
-        estimator: EstimatorParams {
-            choice: EstimatorChoice::Kalman,
-            q_x: 10.0,
-            q_theta: 100.0,
-            sigma_x: 0.001010362971081845,
-            sigma_theta: 0.008787941074753138,
-            ..EstimatorParams::MEASURED
-        },
-        f_max: Some(100.0),
-    },
-];
-
-/// The specs of [`RIGS`] under `studies/rigs/`, in order.
-pub const RIG_SPECS: [&str; 4] = ["slow-drive", "cheap-sensors", "tachometer", "harsh"];
-
 /// The study's sensors as the tuner's specs write them (θ's resolution 8.7e-4 rad).
 const RIG_SENSORS_TUNER: SensorParams = SensorParams {
     theta_resolution: 8.7e-4,
     theta_noise: 1.75e-3,
-    ..RIG_SENSORS
+    ..SENSORS
 };
 
 /// Sensors 5× the study's: x in 0.5 mm steps with σ 1 mm, θ in 0.2° steps with σ 0.5°.
@@ -276,7 +151,7 @@ const CHEAP_SENSORS: SensorParams = SensorParams {
     x_noise: 1e-3,
     theta_resolution: 3.49e-3,
     theta_noise: 8.73e-3,
-    ..RIG_SENSORS
+    ..SENSORS
 };
 
 /// Scenario `index` of the study: [`SCENARIOS`], then [`RIGS`].
@@ -380,54 +255,6 @@ impl Candidate {
             controller: Limited::new(law, None)?,
         })
     }
-}
-
-/// A set the tuner wrote (`scripts/tune.sh`): the TDE-SMC, its estimator and the
-/// controller's own force limit.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tuned {
-    /// The gains, the trajectory and the rig options.
-    pub tde: TdeSmcParams,
-    /// Where `ẋ`, `θ̇` come from.
-    pub estimator: EstimatorParams,
-    /// `limit_force` with `F_max` (`None`: off).
-    pub f_max: Option<f64>,
-}
-
-impl Tuned {
-    /// A fresh controller of the set.
-    pub fn controller(&self) -> Result<Observed, Error> {
-        Ok(Observed {
-            estimator: Estimator::new(self.estimator)?,
-            controller: Limited::new(Law::TdeSmc(TdeSmc::new(self.tde)?), self.f_max)?,
-        })
-    }
-}
-
-/// The deployable set: the TDE-SMC gains and trajectory with the rig options, and its
-/// estimator. `modelDescription/deployable.ssv` holds the same values (a test keeps
-/// them equal); `docs/deployment.md` measures it.
-pub fn deployable() -> (TdeSmcParams, EstimatorParams) {
-    let tde = TdeSmcParams {
-        lambda: 5.0,
-        k: 10.0,
-        switching: Switching::Saturation,
-        phi: 0.05,
-        tau_n: 0.03,
-        trajectory: TrajectoryParams {
-            epsilon: TrajectoryParams::EPSILON_REPRODUCED,
-            theta_washout: 2.0,
-            ..TrajectoryParams::PAPER
-        },
-        ..TdeSmcParams::PAPER
-    };
-    let estimator = EstimatorParams {
-        choice: EstimatorChoice::Kalman,
-        q_x: 100.0,
-        q_theta: 1000.0,
-        ..EstimatorParams::MEASURED
-    };
-    (tde, estimator)
 }
 
 /// What one run of the study reports.
@@ -611,12 +438,14 @@ pub fn map() -> Vec<Point> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crane::control::EstimatorChoice;
+    use crane::control::presets::TUNED_SPECS;
 
     #[test]
     fn the_rigs_are_the_tuners_specs() {
         // The specs' `key = value` lines, read plainly (they are flat TOML).
-        for (rig, spec) in RIGS.iter().zip(RIG_SPECS) {
-            let path = format!("{}/../studies/rigs/{spec}.toml", env!("CARGO_MANIFEST_DIR"));
+        for (rig, spec) in RIGS.iter().zip(TUNED_SPECS) {
+            let path = format!("{}/rigs/{spec}.toml", env!("CARGO_MANIFEST_DIR"));
             let text = std::fs::read_to_string(&path).expect("a rig's spec");
             let mut section = "";
             let mut values = std::collections::HashMap::new();

@@ -4,11 +4,11 @@
 //! Only the plant changes between cases; every controller keeps its gains (and the
 //! baselines their nominal model), as in the paper.
 
-use crate::control::{Law, Lei, LeiParams, TdeSmc, TdeSmcParams, Wu, WuParams};
-use crate::metrics::{self, Metrics};
-use crate::plant::{CraneParams, DisturbanceModel, Plant, PlantConfig};
-use crate::runner::{self, Coupling, RunFailure, Trace};
-use crate::trajectory::TrajectoryParams;
+use crane::control::{Law, Lei, LeiParams, TdeSmc, TdeSmcParams, Wu, WuParams};
+use crane::metrics::{self, Metrics};
+use crane::plant::{CraneParams, DisturbanceModel, Plant, PlantConfig};
+use crane::runner::{self, Coupling, RunFailure, Trace};
+use crane::trajectory::TrajectoryParams;
 
 /// Communication step of the paper's simulations [s].
 pub const H: f64 = 1e-3;

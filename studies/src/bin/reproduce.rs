@@ -1,12 +1,12 @@
 //! Reproduces the paper's Tables 1 and 2 with the reference runner, for both
-//! couplings, and measures what explains every gap (`crane::reproduction`).
+//! couplings, and measures what explains every gap (`studies::reproduction`).
 //!
-//! `cargo run --release -p crane --bin reproduce` prints the report and writes it to
+//! `cargo run --release -p studies --bin reproduce` prints the report and writes it to
 //! `docs/reproduction.md`; `-- --check` only compares it with the committed file.
 
 use std::path::PathBuf;
 
-use crane::reproduction::report;
+use studies::reproduction::report;
 
 /// Where the report is committed: `docs/reproduction.md` (the path is the front end's
 /// to know, not the library's).
@@ -21,7 +21,7 @@ fn main() {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         if committed != text {
             eprintln!(
-                "{} is stale: run `cargo run --release -p crane --bin reproduce`",
+                "{} is stale: run `cargo run --release -p studies --bin reproduce`",
                 path.display()
             );
             std::process::exit(1);

@@ -2,10 +2,10 @@
 //! step and every controller's sample.
 
 use crane::control::{Controller, Measurement};
-use crane::paper::{Case, Method};
 use crane::plant::Plant;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use studies::paper::{Case, Method};
 
 struct Counting;
 
