@@ -87,6 +87,37 @@ mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)
   -- "cargo test -q -p fmu-plant -p fmu-controller --test fmu_state"
 mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
   -- "scripts/package.sh && cargo test -q -p crane-fmu-tests --test fuzz -- --nocapture"
+# State saved and restored field by field (a step's rollback mark, FMU states and their
+# serialisation): each field forgotten once must fail a test. The dead time's rollback
+# forgetting `used` passed every test until a_line_reset_to_its_mark_is_the_line_at_the_mark
+# and a_step_refused_behind_a_dead_time_loses_nothing.
+rig=crane/src/rig/mod.rs
+states="$crane_lib && cargo test -q -p fmu-plant -p fmu-controller"
+mutant $rig "(self.head, self.len, self.used) = (mark.head, mark.len, mark.used);" \
+  "(self.head, self.len) = (mark.head, mark.len);" -- "$crane_lib"
+mutant $rig "            used: self.used,
+        }" "            used: 0.0,
+        }" -- "$crane_lib"
+mutant $rig "            head: self.head," "            head: 0," -- "$crane_lib"
+mutant $rig "out.extend([self.len as f64, self.used]);" "out.extend([self.len as f64, 0.0]);" -- "$states"
+mutant $rig "            len,
+            used,
+        };" "            len,
+            used: 0.0,
+        };" -- "$states"
+mutant $rig "out.push(self.applied);" "out.push(0.0);" -- "$states"
+mutant $rig "        self.velocity_noise.save(out);" "        self.noise.save(out);" -- "$states"
+mutant $rig "(self.noise, self.velocity_noise) = (noise, velocity_noise);" "self.noise = noise;" -- "$states"
+mutant $plant "(self.rhs.d1_ext, self.rhs.d2_ext) = (d1_ext, d2_ext);" "self.rhs.d1_ext = d1_ext;" -- "$states"
+mutant $plant "(self.sensors, self.drive, self.delay) = (sensors, drive, delay);" \
+  "(self.sensors, self.delay) = (sensors, delay);" -- "$states"
+mutant $plant "            v: v_meas,
+            omega: omega_meas," "            v: v_meas,
+            omega: omega," -- "$states"
+mutant crane/src/control/tde_smc.rs "m.n_filtered = finite_input(\"N_hat\", n_filtered)?;" \
+  "finite_input(\"N_hat\", n_filtered)?;" -- "$states"
+mutant crane/src/control/tde_smc.rs "        m.theta_integral.restore(words)?;
+        self.memory = m;" "        self.memory = m;" -- "$states"
 # The library's panic hook silenced: a panic must not reach the host's stderr.
 mutant fmi-export/src/ffi.rs "ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));" "" \
   -- "scripts/package.sh && cargo test -q -p crane-fmu-tests --test panic"

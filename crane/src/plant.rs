@@ -1255,6 +1255,41 @@ mod tests {
         assert!((1e-3..4e-3).contains(&spread.sqrt()), "σ {}", spread.sqrt());
     }
 
+    /// A step refused behind a dead time rolls the line back. The command that makes the
+    /// state not finite was accepted a step earlier (it waited in the line); the refused
+    /// step is shorter than the commands in flight and ends inside one, which the step
+    /// before had partly used: the plant is the one before the step, and steps on and
+    /// refuses where its untouched twin does.
+    #[test]
+    fn a_step_refused_behind_a_dead_time_loses_nothing() {
+        use crate::rig::DriveParams;
+        let mut plant = Plant::new(PlantConfig {
+            drive: DriveParams {
+                dead_time: 1.5e-3,
+                ..DriveParams::IDEAL
+            },
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        plant.step(20.0, 1e-3).unwrap();
+        plant.step(1e300, 1e-3).unwrap();
+        let twin = plant.clone();
+        // 0.5 ms of the 20 N, then the 1e300 N: refused.
+        assert!(matches!(
+            plant.step(5.0, 0.7e-3),
+            Err(Error::Diverged { .. })
+        ));
+        assert_eq!(plant, twin);
+        let mut twin = twin;
+        // 0.45 ms more of the 20 N, then the 1e300 N arrives for both.
+        for (k, h) in [0.3e-3, 0.15e-3, 0.3e-3].into_iter().enumerate() {
+            let (a, b) = (plant.step(5.0, h), twin.step(5.0, h));
+            assert_eq!(a.is_ok(), b.is_ok(), "step {k}: {a:?} {b:?}");
+            assert_eq!(a.is_ok(), k < 2, "step {k}: {a:?}");
+            assert_eq!(plant, twin, "step {k}");
+        }
+    }
+
     #[test]
     fn bad_configuration_and_inputs_are_refused_and_lose_nothing() {
         let bad = |f: fn(&mut PlantConfig)| {

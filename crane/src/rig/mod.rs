@@ -722,6 +722,34 @@ mod tests {
         assert_eq!(pieces, [(5.0, 0.5)]);
     }
 
+    /// A step rolled back (`mark`, push and deliver, `reset`) while the front command is
+    /// partly used, with a step of another length than the commands in flight: the line
+    /// is the one at the mark in every field, `used` included, and delivers as it would.
+    #[test]
+    fn a_line_reset_to_its_mark_is_the_line_at_the_mark() {
+        let mut line = DeadTime::new(1.5e-3);
+        line.push(1.0, 1e-3).unwrap();
+        line.deliver(1e-3, |_, _| ());
+        assert_eq!((line.len, line.used), (2, 1e-3));
+        let at_mark = line.clone();
+        let mark = line.mark();
+        line.push(2.0, 2.5e-3).unwrap();
+        line.deliver(2.5e-3, |_, _| ());
+        assert_ne!(line, at_mark);
+        line.reset(mark);
+        assert_eq!(
+            (line.head, line.len, line.used),
+            (at_mark.head, at_mark.len, at_mark.used)
+        );
+        assert_eq!(line, at_mark);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let mut twin = at_mark;
+        line.deliver(0.75e-3, |f, d| a.push((f, d)));
+        twin.deliver(0.75e-3, |f, d| b.push((f, d)));
+        assert_eq!(a, b);
+        assert_eq!(a, [(0.0, 0.5e-3), (1.0, 0.25e-3)]);
+    }
+
     #[test]
     fn dead_time_lines_are_equal_when_their_commands_in_flight_are() {
         // The same command, one of them half delivered: the same len and live
