@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{4714c2dd-fe3f-2357-8bb4-cefaa5b665be}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneController" guid="{4cbb9993-20cb-e3d9-95a2-014d6233ef28}" description="Anti-sway crane controller: TDE-SMC with trajectory planner (Lin &amp; Wu 2026), Wu and Lei baselines" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -57,10 +57,10 @@
     <SimpleType name="ForceSource" description="1 = applied: F_applied from the plant: right under Gauss-Seidel and Jacobi coupling; 2 = own_output: The controller&apos;s previous output: right only without coupling delay; 3 = none: No force: N_hat = -Lambda a, acceleration feedback alone (for a drive that lags)">
       <Integer min="1" max="3"/>
     </SimpleType>
-    <SimpleType name="WuReading" description="1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec">
+    <SimpleType name="WuReading" description="1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R: -k_d k_p xi_dot - k_p xi, xi = x - P_d - lambda int sin(theta) - k_E sin(theta); 3 = split: Reading B: the damping bracket as in literal, then -k_p xi">
       <Integer min="1" max="3"/>
     </SimpleType>
-    <SimpleType name="LeiReading" description="1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)">
+    <SimpleType name="LeiReading" description="1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R)">
       <Integer min="1" max="2"/>
     </SimpleType>
     <SimpleType name="Estimator" description="1 = measured: v and omega from the inputs (velocity sensors; the paper&apos;s setting); 2 = kalman: Kalman filter on x and theta alone (v and omega inputs ignored); 3 = levant: Levant&apos;s robust exact differentiator on x and theta alone (v and omega inputs ignored)">
@@ -122,7 +122,7 @@
     <ScalarVariable name="wu_lambda" valueReference="14" description="Wu et al.: lambda" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="1e-6" max="1000000.0" start="1.8"/>
     </ScalarVariable>
-    <ScalarVariable name="wu_reading" valueReference="15" description="Wu et al.: reading of the garbled printed law: 1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R of the spec: -k_d k_p xi_dot - k_p xi; 3 = split: Reading B of the spec" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="wu_reading" valueReference="15" description="Wu et al.: reading of the garbled printed law: 1 = literal: Every lost sign a minus, brackets as printed (reproduces the paper); 2 = product: Reading R: -k_d k_p xi_dot - k_p xi, xi = x - P_d - lambda int sin(theta) - k_E sin(theta); 3 = split: Reading B: the damping bracket as in literal, then -k_p xi" causality="parameter" variability="fixed" initial="exact">
       <Integer declaredType="WuReading" min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lei_k1" valueReference="16" description="Lei et al.: super-twisting gain k1" causality="parameter" variability="fixed" initial="exact">
@@ -143,7 +143,7 @@
     <ScalarVariable name="lei_alpha2" valueReference="21" description="Lei et al.: alpha2 (negative: the +alpha2 reading)" causality="parameter" variability="fixed" initial="exact">
       <Real min="-1000.0" max="1000.0" start="3.2"/>
     </ScalarVariable>
-    <ScalarVariable name="lei_reading" valueReference="22" description="Lei et al.: reading of the garbled printed law: 1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R of the spec)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lei_reading" valueReference="22" description="Lei et al.: reading of the garbled printed law: 1 = gains_on_cart: k_p, k_d on the cart terms only (closest to the paper); 2 = gains_on_chi: k_p, k_d on chi and its rate (reading R)" causality="parameter" variability="fixed" initial="exact">
       <Integer declaredType="LeiReading" min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="M_nom" valueReference="23" description="Baselines&apos; nominal cart mass" causality="parameter" variability="fixed" initial="exact">

@@ -16,6 +16,7 @@
 # Usage: scripts/bench-builds.sh [COMMIT] [ROUNDS]    (needs scripts/package.sh first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
 commit=${1:-c9a3e05}
 rounds=${2:-9}
@@ -69,21 +70,20 @@ echo
 target/c-host/host time --rounds "$rounds" -- "$commit" "$root/old" -- "work tree" "$root/new" \
   -- "shipped (zig)" "$root/shipped" -- "work tree, deployable + rig" "$root/new" $sets
 
-if command -v valgrind >/dev/null 2>&1; then
-  echo
-  echo "instructions per replayed step (callgrind, set inputs + doStep + get outputs):"
-  echo
-  echo "| build | plant | controller |"
-  echo "|---|---|---|"
-  for b in old new shipped; do
-    row="| $b"
-    for fmu in plant controller; do
-      out=$(mktemp)
-      valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$out" \
-        target/c-host/host count cycle "$fmu" --steps 2000 "$root/$b" >/dev/null 2>&1
-      row="$row | $(( $(awk '/^totals:/ {print $2}' "$out") / 2000 ))"
-      rm -f "$out"
-    done
-    echo "$row |"
+need valgrind:valgrind
+echo
+echo "instructions per replayed step (callgrind, set inputs + doStep + get outputs):"
+echo
+echo "| build | plant | controller |"
+echo "|---|---|---|"
+for b in old new shipped; do
+  row="| $b"
+  for fmu in plant controller; do
+    out=$(mktemp)
+    valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$out" \
+      target/c-host/host count cycle "$fmu" --steps 2000 "$root/$b" >/dev/null 2>&1
+    row="$row | $(( $(awk '/^totals:/ {print $2}' "$out") / 2000 ))"
+    rm -f "$out"
   done
-fi
+  echo "$row |"
+done

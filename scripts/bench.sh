@@ -10,6 +10,7 @@
 # Usage: scripts/bench.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
 step() { printf '\n==> %s\n' "$*"; }
 # Criterion's progress lines out, its results in.
@@ -64,17 +65,14 @@ step "cost growth with sub-steps and instances: target/release/fmi-scaling"
 target/release/fmi-scaling
 
 step "instructions per closed loop (callgrind, deterministic; a warm-up run and one timed run each)"
-if command -v valgrind >/dev/null; then
-  cg=$(mktemp -d)
-  for mode in core native; do
-    valgrind --tool=callgrind --callgrind-out-file="$cg/$mode.out" \
-      target/release/bench-closed-loop "$mode" --reps 1 >/dev/null 2>&1
-    echo "-- $mode"
-    callgrind_annotate --inclusive=yes "$cg/$mode.out" 2>/dev/null |
-      grep -E '(crane::runner::run|closed_loop_with|Plant::step|fmi2SetReal|fmi2GetReal|fmi2DoStep|Model>::do_step) \[' |
-      grep -vE 'fmi_sys' | cut -c1-120
-  done
-  rm -rf "$cg"
-else
-  echo "valgrind not installed: skipped"
-fi
+need valgrind:valgrind
+cg=$(mktemp -d)
+for mode in core native; do
+  valgrind --tool=callgrind --callgrind-out-file="$cg/$mode.out" \
+    target/release/bench-closed-loop "$mode" --reps 1 >/dev/null 2>&1
+  echo "-- $mode"
+  callgrind_annotate --inclusive=yes "$cg/$mode.out" 2>/dev/null |
+    grep -E '(crane::runner::run|closed_loop_with|Plant::step|fmi2SetReal|fmi2GetReal|fmi2DoStep|Model>::do_step) \[' |
+    grep -vE 'fmi_sys' | cut -c1-120
+done
+rm -rf "$cg"

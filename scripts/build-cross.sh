@@ -32,6 +32,7 @@
 # Usage: scripts/build-cross.sh PLATFORM... | all      scripts/build-cross.sh --path PLATFORM ID
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
 PLATFORMS=(x86_64-windows aarch64-linux x86_64-darwin aarch64-darwin)
 CROSS=${CROSS_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/cross}
@@ -66,23 +67,10 @@ wanted=("$@")
 [ "$1" = all ] && wanted=("${PLATFORMS[@]}")
 for platform in "${wanted[@]}"; do rust_target "$platform" >/dev/null; done
 
-need=()
-dpkg -s rustc-web >/dev/null 2>&1 || need+=(rustc-web)
-dpkg -s rust-web-src >/dev/null 2>&1 || need+=(rust-web-src)
-if [[ " ${wanted[*]} " == *" x86_64-windows "* ]] && ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
-  need+=(gcc-mingw-w64-x86-64)
-fi
-if [[ " ${wanted[*]} " == *"-darwin "* ]] && ! command -v ld64.lld-14 >/dev/null 2>&1; then
-  need+=(lld-14)
-fi
-if [ ${#need[@]} -gt 0 ]; then
-  echo "installing ${need[*]}" >&2
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
-fi
-[ -x /usr/bin/rustc ] || { echo "build-cross: /usr/bin/rustc (rustc-web) is missing" >&2; exit 1; }
-[ -d /usr/lib/rustlib/src/rust/library ] ||
-  { echo "build-cross: std's source (rust-web-src, /usr/lib/rustlib/src/rust) is missing" >&2; exit 1; }
+tools=(rustc-web:/usr/bin/rustc rust-web-src:/usr/lib/rustlib/src/rust/library)
+[[ " ${wanted[*]} " == *" x86_64-windows "* ]] && tools+=(gcc-mingw-w64-x86-64:x86_64-w64-mingw32-gcc)
+[[ " ${wanted[*]} " == *"-darwin "* ]] && tools+=(lld-14:ld64.lld-14)
+need "${tools[@]}"
 echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web)" >&2
 
 packages=(-p fmu-plant -p fmu-controller -p fmu-panic)
@@ -97,8 +85,6 @@ for platform in "${wanted[@]}"; do
   cargo clean --quiet --target "$target" --profile ship "${workspace[@]}"
   case "$platform" in
     x86_64-windows)
-      command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 ||
-        { echo "build-cross: x86_64-w64-mingw32-gcc is missing" >&2; exit 1; }
       CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
         cargo build --quiet -Zbuild-std=std,panic_unwind --target "$target" \
         --profile ship "${packages[@]}"
@@ -112,7 +98,6 @@ for platform in "${wanted[@]}"; do
       # LLVM's ld64.lld (it honours the exported-symbols list rustc writes; zig's Mach-O
       # linker refuses it and exports its own symbols) against zig's libSystem.tbd,
       # under the names rustc asks for (libm, libc, … are libSystem on macOS).
-      command -v ld64.lld-14 >/dev/null 2>&1 || { echo "build-cross: ld64.lld-14 is missing" >&2; exit 1; }
       PY=$(scripts/python-env.sh main)
       zig_darwin=$("$PY" -c 'import ziglang, pathlib; print(pathlib.Path(ziglang.__file__).parent / "lib/libc/darwin")')
       libs=$CROSS/darwin-libs

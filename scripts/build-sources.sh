@@ -23,7 +23,7 @@ source scripts/lib.sh
 
 CROSS=${CROSS_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/cross}
 OUT=target/sources/module
-need_packages rustc-web:/usr/bin/rustc rust-web-src:/usr/lib/rustlib/src/rust/library \
+need rustc-web:/usr/bin/rustc rust-web-src:/usr/lib/rustlib/src/rust/library \
   lld-14:/usr/bin/wasm-ld-14 wabt:/usr/bin/wasm2c
 echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), wasm2c $(wasm2c --version)" >&2
 

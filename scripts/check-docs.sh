@@ -15,15 +15,8 @@ cd "$(dirname "$0")/.."
 report_dir=${1:-out}
 out=target/docs-check
 
-missing=()
-command -v chromium >/dev/null || missing+=(chromium)
-command -v node >/dev/null || missing+=(nodejs)
-command -v npm >/dev/null || missing+=(npm)
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing ${missing[*]} from Debian"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+source scripts/lib.sh
+need chromium:chromium nodejs:node npm:npm
 for f in target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu; do
   [ -f "$f" ] || { echo "$f is missing: run scripts/package.sh" >&2; exit 1; }
 done

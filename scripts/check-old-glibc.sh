@@ -10,13 +10,13 @@
 #
 # The userland is cached in ${XDG_CACHE_HOME:-~/.cache}/crane-fmu/bullseye (about
 # 300 MB, a minute to build) and rebuilt when the pins below change. Needs root and
-# Debian's package registry; where debootstrap cannot work it prints why and that it
-# skipped, and exits 0.
+# Debian's package registry; where debootstrap cannot work it fails, saying why.
 # Usage: scripts/check-old-glibc.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
-skip() { echo "check-old-glibc: SKIPPED, $*"; exit 0; }
+fail() { echo "check-old-glibc: $*" >&2; exit 1; }
 root=${XDG_CACHE_HOME:-$HOME/.cache}/crane-fmu/bullseye
 suite=bullseye
 mirror=http://deb.debian.org/debian
@@ -27,11 +27,8 @@ for fmu in fmu_plant fmu_controller; do
   [ -f "target/fmu/$fmu.fmu" ] || { echo "target/fmu/$fmu.fmu is missing: run scripts/package.sh" >&2; exit 1; }
 done
 
-[ "$(id -u)" = 0 ] || skip "debootstrap and chroot need root"
-if ! command -v debootstrap >/dev/null 2>&1; then
-  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends debootstrap; } \
-    >/dev/null 2>&1 || skip "debootstrap is not installed and cannot be installed"
-fi
+[ "$(id -u)" = 0 ] || fail "debootstrap and chroot need root"
+need debootstrap:debootstrap
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/bin:/bin HOME=/root LANG=C.UTF-8 "$@"; }
 
 want=$(echo "$suite $mirror $packages ${pins[*]}" | sha256sum | cut -d' ' -f1)
@@ -43,7 +40,7 @@ if [ "$(cat "$root/.crane-fmu-stamp" 2>/dev/null)" != "$want" ]; then
   if ! debootstrap --variant=minbase --include="$packages" "$suite" "$root" "$mirror" >"$log" 2>&1; then
     tail -5 "$log"
     rm -rf "$root" "$log"
-    skip "debootstrap $suite could not build a userland from $mirror (output above)"
+    fail "debootstrap $suite could not build a userland from $mirror (output above)"
   fi
   rm -f "$log"
   # pip inside the userland trusts what this machine trusts (a proxy's CA included).

@@ -26,22 +26,18 @@ cd "$(dirname "$0")/.."
 
 wanted=("$@")
 [ $# -eq 0 ] && wanted=(x86_64-windows aarch64-linux)
-need=()
+source scripts/lib.sh
+tools=()
 for platform in "${wanted[@]}"; do
   case "$platform" in
-    x86_64-windows) [ -x /usr/lib/wine/wine64 ] || need+=(wine64) ;;
+    x86_64-windows) tools+=(wine64:/usr/lib/wine/wine64) ;;
     aarch64-linux)
-      command -v qemu-aarch64-static >/dev/null 2>&1 || need+=(qemu-user-static)
-      [ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || need+=(libc6-arm64-cross)
-      ;;
+      tools+=(qemu-user-static:qemu-aarch64-static
+        libc6-arm64-cross:/usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1) ;;
     *) echo "check-platforms: cannot run $platform here (x86_64-windows, aarch64-linux)" >&2; exit 2 ;;
   esac
 done
-if [ ${#need[@]} -gt 0 ]; then
-  echo "installing ${need[*]}" >&2
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
-fi
+need "${tools[@]}"
 scripts/build-cross.sh "${wanted[@]}"
 tests/c-host/build.sh
 PY=$(scripts/python-env.sh main)

@@ -29,7 +29,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib.sh
 
-need_packages clang-14:/usr/bin/clang-14 gcc-arm-linux-gnueabihf:/usr/bin/arm-linux-gnueabihf-gcc \
+need clang-14:/usr/bin/clang-14 gcc-arm-linux-gnueabihf:/usr/bin/arm-linux-gnueabihf-gcc \
   libc6-dev-armhf-cross:/usr/arm-linux-gnueabihf/include/stdio.h qemu-user-static:/usr/bin/qemu-arm-static \
   gcc-aarch64-linux-gnu:/usr/bin/aarch64-linux-gnu-gcc libc6-dev-arm64-cross:/usr/aarch64-linux-gnu/include/stdio.h
 scripts/build-sources.sh

@@ -92,7 +92,7 @@ mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)
 # forgetting `used` passed every test until a_line_reset_to_its_mark_is_the_line_at_the_mark
 # and a_step_refused_behind_a_dead_time_loses_nothing.
 rig=crane/src/rig/mod.rs
-states="$crane_lib && cargo test -q -p fmu-plant -p fmu-controller"
+states="$crane_lib && cargo test -q -p fmu-plant -p fmu-controller -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu"
 mutant $rig "(self.head, self.len, self.used) = (mark.head, mark.len, mark.used);" \
   "(self.head, self.len) = (mark.head, mark.len);" -- "$crane_lib"
 mutant $rig "            used: self.used,

@@ -13,9 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! command -v valgrind >/dev/null 2>&1 || [ ! -e /usr/include/valgrind/callgrind.h ]; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
-fi
+source scripts/lib.sh
+need valgrind:valgrind valgrind:/usr/include/valgrind/callgrind.h
 tests/c-host/build.sh
 exec python3 tests/python/instructions.py "$@"

@@ -42,6 +42,7 @@
 #   --shard K/N: the K-th of N interleaved parts, a sample)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
 version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -qx "cargo-mutants $version"; then
@@ -90,14 +91,7 @@ for crate in "${crates[@]}"; do
     continue
   fi
   out=target/mutants/$crate
-  missing=()
-  for pkg in libclang-dev libxml2-utils; do
-    dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
-  done
-  if [ ${#missing[@]} -gt 0 ]; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
-  fi
+  need libclang-dev libxml2-utils:xmllint
   mkdir -p target/mutants
   IFS=, read -ra judges <<< "$tests"
   if ! cargo test "${judges[@]/#/--package=}" "${skip[@]:1}" > "$out-judge.log" 2>&1; then

@@ -6,10 +6,8 @@
 # Usage: PY=$(scripts/sweep-env.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! dpkg -s libclang-dev >/dev/null 2>&1; then
-  apt-get update -qq >&2
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libclang-dev >&2
-fi
+source scripts/lib.sh
+need libclang-dev
 PY=$(scripts/python-env.sh sweep)
 scripts/package.sh >&2
 cargo build --quiet --release -p crane-fmu-tests --bin crane-batch >&2

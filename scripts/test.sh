@@ -46,14 +46,8 @@ step "toolchain and system packages"
 if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
   rustup component add rustfmt clippy
 fi
-missing=()
-for pkg in libclang-dev valgrind debootstrap libxml2-utils; do
-  dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source scripts/lib.sh
+need libclang-dev valgrind:valgrind debootstrap:debootstrap libxml2-utils:xmllint
 export CRANE_TOOLS_PROFILE=dev
 
 if $quick; then

@@ -17,10 +17,8 @@ cd "$(dirname "$0")/.."
 cycles=${1:-1000}
 calls=${2:-20000}
 
-if ! command -v valgrind >/dev/null 2>&1; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind
-fi
+source scripts/lib.sh
+need valgrind:valgrind
 . scripts/tools-profile.sh
 build_tools leak-cycles fuzz-calls fuzz3-calls
 

@@ -1255,6 +1255,51 @@ mod tests {
         assert!((1e-3..4e-3).contains(&spread.sqrt()), "σ {}", spread.sqrt());
     }
 
+    /// Saved and restored with every sensor noisy (both noise streams, quantised
+    /// velocities) and a lagging drive behind a dead time: the restored plant reads the
+    /// same outputs at once (`omega_meas` is not `omega` here) and steps on as the
+    /// original, every output bit for bit; one field forgotten in the saved words fails.
+    #[test]
+    fn a_plant_with_every_sensor_noisy_restores_to_the_bit() {
+        use crate::rig::{DriveParams, SensorParams};
+        let config = PlantConfig {
+            sensors: SensorParams {
+                x_resolution: 1e-4,
+                x_noise: 2e-4,
+                theta_noise: 1e-3,
+                v_resolution: 1e-3,
+                v_noise: 5e-3,
+                omega_noise: 2e-3,
+                seed: 11,
+                ..SensorParams::IDEAL
+            },
+            drive: DriveParams {
+                tau: 5e-3,
+                dead_time: 1.5e-3,
+                ..DriveParams::IDEAL
+            },
+            ..PlantConfig::default()
+        };
+        let force = |k: usize| 30.0 * libm::sin(k as f64 * 0.02);
+        let mut plant = Plant::new(config).unwrap();
+        for k in 0..50 {
+            plant.step(force(k), 1e-3).unwrap();
+        }
+        let mut words = Vec::new();
+        plant.save(&mut words);
+        let mut copy = Plant::new(config).unwrap();
+        copy.restore(&mut words.iter()).unwrap();
+        let y = plant.outputs();
+        assert_ne!(y.omega_meas, y.state.omega);
+        assert_eq!(copy.outputs(), y);
+        assert_eq!(copy, plant);
+        for k in 50..150 {
+            plant.step(force(k), 1e-3).unwrap();
+            copy.step(force(k), 1e-3).unwrap();
+            assert_eq!(copy.outputs(), plant.outputs(), "step {k}");
+        }
+    }
+
     /// A step refused behind a dead time rolls the line back. The command that makes the
     /// state not finite was accepted a step earlier (it waited in the line); the refused
     /// step is shorter than the commands in flight and ends inside one, which the step

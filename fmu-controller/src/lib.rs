@@ -129,18 +129,21 @@ const WU_READINGS: &[(&str, &str)] = &[
         "literal",
         "Every lost sign a minus, brackets as printed (reproduces the paper)",
     ),
-    ("product", "Reading R of the spec: -k_d k_p xi_dot - k_p xi"),
-    ("split", "Reading B of the spec"),
+    (
+        "product",
+        "Reading R: -k_d k_p xi_dot - k_p xi, xi = x - P_d - lambda int sin(theta) - k_E sin(theta)",
+    ),
+    (
+        "split",
+        "Reading B: the damping bracket as in literal, then -k_p xi",
+    ),
 ];
 const LEI_READINGS: &[(&str, &str)] = &[
     (
         "gains_on_cart",
         "k_p, k_d on the cart terms only (closest to the paper)",
     ),
-    (
-        "gains_on_chi",
-        "k_p, k_d on chi and its rate (reading R of the spec)",
-    ),
+    ("gains_on_chi", "k_p, k_d on chi and its rate (reading R)"),
 ];
 
 const ESTIMATORS: &[(&str, &str)] = &[
