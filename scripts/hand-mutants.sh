@@ -118,6 +118,15 @@ mutant crane/src/control/tde_smc.rs "m.n_filtered = finite_input(\"N_hat\", n_fi
   "finite_input(\"N_hat\", n_filtered)?;" -- "$states"
 mutant crane/src/control/tde_smc.rs "        m.theta_integral.restore(words)?;
         self.memory = m;" "        self.memory = m;" -- "$states"
+# The FMU state's serialised time, written as 0 and read as 0.
+mutant fmi-export/src/state.rs "        snapshot.time,
+        f64::from" "        0.0,
+        f64::from" -- "cargo test -q -p fmu-plant -p fmu-controller --test fmu_state"
+mutant fmi-export/src/state.rs "        state,
+        time,
+        stop_time" "        state,
+        time: 0.0,
+        stop_time" -- "cargo test -q -p fmu-plant -p fmu-controller --test fmu_state"
 # The library's panic hook silenced: a panic must not reach the host's stderr.
 mutant fmi-export/src/ffi.rs "ONCE.call_once(|| std::panic::set_hook(Box::new(|_| {})));" "" \
   -- "scripts/package.sh && cargo test -q -p crane-fmu-tests --test panic"

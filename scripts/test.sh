@@ -105,6 +105,9 @@ step "package the FMUs (portable; the main job built them), write the reference 
 scripts/package.sh
 cargo run --quiet --release -p studies --bin reference -- target/reference
 
+step "the deployment study's document is what the study measures now (every number of docs/deployment.md and its map)"
+cargo run --quiet --release -p studies --bin deployment -- --check
+
 step "the documentation in a real browser: both FMUs' pages and the main job's report (Chromium)"
 scripts/check-docs.sh target/main-job
 

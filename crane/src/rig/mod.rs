@@ -276,6 +276,9 @@ impl DriveParams {
 
     /// The longest dead time [s].
     pub const MAX_DEAD_TIME: f64 = 1.0;
+    /// [`DriveParams::MAX_DEAD_TIME`]'s range as a refusal states it (a test keeps the two
+    /// equal).
+    const DEAD_TIME_RANGE: &'static str = "in [0, 1] s";
 
     /// Every field under its FMU name (all 0: no drive).
     pub fn fields(&self) -> [(&'static str, f64); 4] {
@@ -296,7 +299,7 @@ impl DriveParams {
             return Err(Error::Parameter {
                 name: "dead_time",
                 value: self.dead_time,
-                allowed: "in [0, 1] s",
+                allowed: Self::DEAD_TIME_RANGE,
             });
         }
         Ok(())
@@ -780,6 +783,25 @@ mod tests {
         copy.restore(&mut words.iter()).unwrap();
         assert_ne!((moved.head, moved.ring[0]), (copy.head, copy.ring[0]));
         assert_eq!(moved, copy);
+    }
+
+    #[test]
+    fn a_dead_time_past_its_maximum_is_refused_with_the_range_of_the_constant() {
+        let max = DriveParams::MAX_DEAD_TIME;
+        assert_eq!(DriveParams::DEAD_TIME_RANGE, format!("in [0, {max}] s"));
+        let drive = |dead_time| DriveParams {
+            dead_time,
+            ..DriveParams::IDEAL
+        };
+        assert!(drive(max).validate().is_ok());
+        assert!(matches!(
+            drive(max * (1.0 + f64::EPSILON)).validate(),
+            Err(Error::Parameter {
+                name: "dead_time",
+                allowed: DriveParams::DEAD_TIME_RANGE,
+                ..
+            })
+        ));
     }
 
     #[test]
