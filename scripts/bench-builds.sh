@@ -4,7 +4,7 @@
 # c9a3e05, before the rig, the estimators and FMI 3.0) under target/bench-builds/, its
 # two FMU libraries built in profile ship with this machine's toolchain, and the same for
 # the work tree; each assembled as an unpacked FMU with its own golden
-# modelDescription/<id>.xml. The C host (tests/c-host/host.c, `host time`) records the
+# modelDescription/<id>.xml. The C host (master/c-host/host.c, `host time`) records the
 # closed loop once (nominal crane, the paper's law at its defaults, 1 ms) and replays
 # each FMU's side of it (set inputs, fmi2DoStep, get outputs), the builds alternating in
 # every round, median of the rounds; the plant also against the plain C RK4 floor
@@ -23,7 +23,7 @@ rounds=${2:-9}
 root=target/bench-builds
 ids=(fmu_plant fmu_controller)
 mkdir -p "$root"
-tests/c-host/build.sh
+master/c-host/build.sh
 
 # assemble DIR LIBDIR XMLDIR: DIR/<id>/{modelDescription.xml,binaries/linux64/<id>.so}
 assemble() {

@@ -21,7 +21,7 @@ medians() { "$PY" tests/python/criterion_medians.py "$@"; echo; }
 PY=$(scripts/python-env.sh)
 scripts/package.sh
 scripts/package.sh --native
-cargo build --quiet --release -p crane-fmu-tests --bins
+cargo build --quiet --release -p master --bins
 
 step "machine"
 echo "nproc: $(nproc)"

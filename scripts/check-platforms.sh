@@ -7,13 +7,13 @@
 #                   (libc6-arm64-cross), a C host built for aarch64 by zig cc
 #
 # For each: builds both FMU libraries and the test-only panic FMU for the platform
-# (scripts/build-cross.sh), the C host tests/c-host/host.c for it, and compares with the
+# (scripts/build-cross.sh), the C host master/c-host/host.c for it, and compares with the
 # same host on this machine's shipped libraries (tests/python/platform_runs.py): the 16
 # closed loops bit for bit, FMU states serialized on one platform continued on the other
 # both ways, and the panic FMU's error with the host alive.
 #
 # Wine 8 lacks bcryptprimitives.dll (ProcessPrng, Windows 10+, which Rust's std imports):
-# tests/c-host/wine/bcryptprimitives.c is a test-only stand-in put beside the host's .exe,
+# master/c-host/wine/bcryptprimitives.c is a test-only stand-in put beside the host's .exe,
 # never packed or shipped.
 #
 # Installs what is missing (Debian: wine64, qemu-user-static, libc6-arm64-cross, and what
@@ -39,7 +39,7 @@ for platform in "${wanted[@]}"; do
 done
 need "${tools[@]}"
 scripts/build-cross.sh "${wanted[@]}"
-tests/c-host/build.sh
+master/c-host/build.sh
 PY=$(scripts/python-env.sh main)
 
 for platform in "${wanted[@]}"; do
@@ -60,16 +60,16 @@ for platform in "${wanted[@]}"; do
   case "$platform" in
     x86_64-windows)
       x86_64-w64-mingw32-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -static \
-        -o "$out/host.exe" tests/c-host/host.c
+        -o "$out/host.exe" master/c-host/host.c
       x86_64-w64-mingw32-gcc -O2 -shared -o "$out/bcryptprimitives.dll" \
-        tests/c-host/wine/bcryptprimitives.c -ladvapi32
+        master/c-host/wine/bcryptprimitives.c -ladvapi32
       name="Windows x64 (wine)"
       host="env WINEPREFIX=$PWD/$out/wineprefix WINEDEBUG=-all /usr/lib/wine/wine64 $out/host.exe"
       ;;
     aarch64-linux)
       # No fused multiply-adds where the C compiler may contract (clang's default).
       "$PY" -m ziglang cc -target aarch64-linux-gnu.2.17 -O2 -ffp-contract=off -Wall -Wextra \
-        -Werror -ImodelDescription/headers -o "$out/host" tests/c-host/host.c -ldl -lm
+        -Werror -ImodelDescription/headers -o "$out/host" master/c-host/host.c -ldl -lm
       name="aarch64 Linux (qemu-aarch64)"
       host="qemu-aarch64-static -L /usr/aarch64-linux-gnu $out/host"
       ;;

@@ -50,7 +50,7 @@ for id in fmu_plant fmu_controller fmu_panic; do
   done
 done
 echo "packed the source-code FMUs into $out/ and $out/fmi3/" >&2
-tests/c-host/build.sh
+master/c-host/build.sh
 
 work=target/source-builds
 rm -rf "$work"
@@ -95,13 +95,13 @@ done
 phase "armv7 (gcc) and aarch64 (gcc's defaults) under qemu, and the FMUs' own armv7 binaries"
 build armv7 arm-linux-gnueabihf-gcc aarch32-linux -O2
 arm-linux-gnueabihf-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
-  -o "$work/armv7/host" tests/c-host/host.c -ldl -lm
+  -o "$work/armv7/host" master/c-host/host.c -ldl -lm
 runs "armv7 from sources (arm-linux-gnueabihf-gcc -O2, qemu-arm)" \
   "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/armv7"
 
 build aarch64 aarch64-linux-gnu-gcc aarch64-linux --compiler-defaults -O2
 aarch64-linux-gnu-gcc -O2 -Wall -Wextra -Werror -ImodelDescription/headers \
-  -o "$work/aarch64/host" tests/c-host/host.c -ldl -lm
+  -o "$work/aarch64/host" master/c-host/host.c -ldl -lm
 fused=$(aarch64-linux-gnu-objdump -d "$work/aarch64/fmu_controller/binaries/aarch64-linux/fmu_controller.so" |
   grep -cE '\sf(n)?m(add|sub)\s' || true)
 echo "aarch64 gcc -O2, GNU C: $fused fused multiply-adds in the controller's library" | tee -a "$log"
@@ -133,7 +133,7 @@ for id in fmu_plant fmu_controller fmu_panic; do
   fi
 done
 gcc -O2 -Wall -Wextra -Werror -DCRANE_STATIC_FMUS -ImodelDescription/headers -o "$work/static/host" \
-  tests/c-host/host.c tests/c-host/static.c "$work"/static/*/lib*.a -lm
+  master/c-host/host.c master/c-host/static.c "$work"/static/*/lib*.a -lm
 runs "one static executable of the three FMUs (gcc -O2, FMI2_FUNCTION_PREFIX)" \
   "../../$work/static/host" "$work/static"
 

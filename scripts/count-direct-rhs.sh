@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Instructions per direct call of the plant's right-hand side (tests/c-host/direct-rhs:
+# Instructions per direct call of the plant's right-hand side (master/c-host/direct-rhs:
 # `PlantConfig::derivative` in Rust, fat LTO), at defaults and with the paper's
 # disturbance, beside what scripts/instructions.sh counts for fmi2GetDerivatives
 # (docs/performance.md, "fmi2GetDerivatives against a direct call"). Not in the suite.
 # Usage: scripts/count-direct-rhs.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-dir=tests/c-host/direct-rhs
+dir=master/c-host/direct-rhs
 CARGO_TARGET_DIR=target/direct-rhs cargo build -q --release --manifest-path "$dir/Cargo.toml"
 for mode in default disturbed; do
   out=$(mktemp)

@@ -10,5 +10,5 @@ source scripts/lib.sh
 need libclang-dev
 PY=$(scripts/python-env.sh sweep)
 scripts/package.sh >&2
-cargo build --quiet --release -p crane-fmu-tests --bin crane-batch >&2
+cargo build --quiet --release -p master --bin crane-batch >&2
 echo "$PY"

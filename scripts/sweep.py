@@ -1,6 +1,6 @@
 """A sweep of closed-loop runs of the two FMUs on Dask (scripts/sweep.sh is the front).
 
-The work is the native master's batch mode (`crane-batch`, tests/src/batch.rs): this
+The work is the native master's batch mode (`crane-batch`, master/src/batch.rs): this
 file expands the spec into points, has the batch binary check them all before anything
 runs, cuts them into chunks and hands each chunk to a Dask worker, which runs it through
 `crane-batch` and returns its rows. The binary and the two .fmu files travel with the

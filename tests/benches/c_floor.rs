@@ -7,9 +7,9 @@
 
 use crane::plant::Plant;
 use crane_fmu_tests::c_floor::CPlant;
-use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
+use master::{import, vr};
 use std::hint::black_box;
 use studies::paper::Case;
 

@@ -13,10 +13,10 @@
 
 use crane::plant::{PlantConfig, State};
 use crane_fmu_tests::fmi3::{import3, set_case, vr3};
-use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation as _, Common as _, ModelExchange as _};
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _, ModelExchange as _};
+use master::{import, vr};
 use std::hint::black_box;
 use studies::paper::Case;
 

@@ -9,9 +9,9 @@
 
 use crane::control::{Controller, Measurement};
 use crane::plant::Plant;
-use crane_fmu_tests::{import, vr};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
+use master::{import, vr};
 use model_description::ssv::Value;
 use std::hint::black_box;
 use studies::paper::{Case, Method};

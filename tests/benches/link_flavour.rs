@@ -13,8 +13,8 @@
 //!
 //! `scripts/package.sh && scripts/package.sh --native && cargo bench -p crane-fmu-tests --bench link_flavour`
 
-use crane_fmu_tests::{fmu_dir, import_from, vr};
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use master::{fmu_dir, import_from, vr};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

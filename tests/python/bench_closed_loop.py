@@ -16,7 +16,7 @@ median over rounds, and every ratio is to the core runner of the same run.
 
 Usage: .venv/bin/python tests/python/bench_closed_loop.py [--rounds N]
 (after `scripts/package.sh` and
-`cargo build --release -p crane-fmu-tests --bin bench-closed-loop`)
+`cargo build --release -p master --bin bench-closed-loop`)
 """
 
 import argparse
@@ -60,7 +60,7 @@ def main():
     parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     if not BIN.exists():
-        sys.exit(f"{BIN} is missing: cargo build --release -p crane-fmu-tests --bin bench-closed-loop")
+        sys.exit(f"{BIN} is missing: cargo build --release -p master --bin bench-closed-loop")
     times = {name: [] for name, _ in MASTERS}
     for _ in range(args.rounds):
         for name, run in MASTERS:

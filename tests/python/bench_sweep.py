@@ -13,7 +13,7 @@ wall time.
 
 Usage: .venv/bin/python tests/python/bench_sweep.py [--points N] [--big N]
                                                     [--disturbance none|paper]
-(after scripts/package.sh and cargo build --release -p crane-fmu-tests --bin crane-batch)
+(after scripts/package.sh and cargo build --release -p master --bin crane-batch)
 """
 
 import argparse

@@ -1,10 +1,10 @@
 """Instruction budgets of the FMUs' hot calls, counted under callgrind.
 
-Runs the C host (tests/c-host/host.c) under `valgrind --tool=callgrind
+Runs the C host (master/c-host/host.c) under `valgrind --tool=callgrind
 --collect-atstart=no`: the host replays 2,000 steps of the recorded closed loop into one
 FMU and lets callgrind count instructions only inside the one call (client requests
 around it), so a count is repeatable to the instruction for the same library, whatever
-else the machine does. Each count is compared with its line in tests/c-host/budgets.txt:
+else the machine does. Each count is compared with its line in tests/budgets.txt:
 more than 3 % over the budget fails, naming the call and the growth; a count under its
 budget prints the one-line change that lowers it.
 
@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-BUDGETS = ROOT / "tests/c-host/budgets.txt"
+BUDGETS = ROOT / "tests/budgets.txt"
 HOST = ROOT / "target/c-host/host"
 STEPS = 2000
 TOLERANCE_PERCENT = 3

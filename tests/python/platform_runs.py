@@ -1,5 +1,5 @@
 """The FMUs of another platform against this machine's, through the C host
-(tests/c-host/host.c) built for each: the 16 closed loops of the paper (4 load cases x 4
+(master/c-host/host.c) built for each: the 16 closed loops of the paper (4 load cases x 4
 methods, crane_master's CASES and METHODS, Gauss-Seidel, 20 s at 1 ms) must give the
 same digest of every exchanged value's bits and the same last values; an FMU state
 serialized by one platform's libraries at t = 7 s must continue under the other's

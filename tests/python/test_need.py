@@ -47,4 +47,4 @@ def test_no_other_script_installs_or_skips_on_its_own():
         if script.name != "lib.sh":
             assert "apt-get" not in text, script.name
         assert not re.search(r"\bSKIPPED\b", text), script.name
-    assert "apt-get" not in (ROOT / "tests/c-host/build.sh").read_text()
+    assert "apt-get" not in (ROOT / "master/c-host/build.sh").read_text()

@@ -26,7 +26,7 @@ PY = sys.executable
 @pytest.fixture(scope="module", autouse=True)
 def batch_binary():
     subprocess.run(["cargo", "build", "--quiet", "--profile", TOOLS_PROFILE, "-p",
-                    "crane-fmu-tests", "--bin", "crane-batch"], cwd=ROOT, check=True)
+                    "master", "--bin", "crane-batch"], cwd=ROOT, check=True)
 
 
 def write_spec(tmp_path, text, name="spec.toml"):

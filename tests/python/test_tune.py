@@ -45,7 +45,7 @@ P_d = 3.0
 @pytest.fixture(scope="module", autouse=True)
 def binaries():
     for profile, package, binary, *features in [
-            (TOOLS_PROFILE, "crane-fmu-tests", "crane-batch"),
+            (TOOLS_PROFILE, "master", "crane-batch"),
             ("release", "fmu-controller", "pack_controller", "--features", "pack")]:
         subprocess.run(["cargo", "build", "--quiet", "--profile", profile, "-p", package,
                         *features, "--bin", binary], cwd=ROOT, check=True)

@@ -269,15 +269,15 @@ impl Target {
 pub fn run(id: &str, kind: Kind, seed: u64, budget: u64) -> Tally {
     let target = match kind {
         Kind::Fmi2Me => {
-            let fmu = crate::import(id);
+            let fmu = master::import(id);
             let lib = fmu.binding(id).expect("load");
             crate::host::capture_logs();
             Target {
                 kind,
                 token: CString::new(fmu.model_description().guid.clone()).unwrap(),
-                real_in: crate::vr(&fmu, "F"),
-                real_out: crate::vr(&fmu, "d1"),
-                int_param: crate::vr(&fmu, "disturbance"),
+                real_in: master::vr(&fmu, "F"),
+                real_out: master::vr(&fmu, "d1"),
+                int_param: master::vr(&fmu, "disturbance"),
                 states: 4,
                 api: Api::Fmi2(Box::new(lib), Box::default()),
             }

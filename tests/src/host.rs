@@ -57,14 +57,14 @@ impl std::fmt::Debug for Host {
 impl Host {
     /// Loads the packaged FMU `target/fmu/<id>.fmu`.
     pub fn new(id: &str) -> Self {
-        Self::load(crate::import(id), id)
+        Self::load(master::import(id), id)
     }
 
     /// Loads the test-only `target/fmu-test/fmu_panic.fmu` (see `tests/fmu-panic`).
     pub fn panic_fmu() -> Self {
-        let path = crate::fmu_dir().join("../fmu-test/fmu_panic.fmu");
+        let path = master::fmu_dir().join("../fmu-test/fmu_panic.fmu");
         let host = Self::from_path(&path, "fmu_panic");
-        crate::assert_current(&path, "fmu_panic");
+        master::assert_current(&path, "fmu_panic");
         host
     }
 
@@ -109,7 +109,7 @@ impl Host {
 
     /// Value reference of variable `name`.
     pub fn vr(&self, name: &str) -> u32 {
-        crate::vr(&self.fmu, name)
+        master::vr(&self.fmu, name)
     }
 }
 

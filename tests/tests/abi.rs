@@ -3,12 +3,12 @@
 //! bad values and FMU-state round trips — through the packaged `.fmu` files only.
 
 use crane_fmu_tests::host::{capture_logs, logged};
-use crane_fmu_tests::{import, vr};
 use fmi::fmi2::binding;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
 use fmi_export::fmi2 as ours;
+use master::{import, vr};
 use std::mem::{align_of, offset_of, size_of};
 
 fn instance(fmu: &Fmi2Import, name: &str) -> InstanceCS {

@@ -4,7 +4,7 @@
 //! once.
 
 use crane::runner::Coupling;
-use crane_fmu_tests::closed_loop;
+use master::closed_loop;
 use studies::paper::{Case, H, Method};
 
 const STEPS: usize = 2_000;

@@ -5,7 +5,7 @@
 use crane::runner::Coupling;
 use crane_fmu_tests::fmi3::{closed_loop3, plant_me3};
 use crane_fmu_tests::model_exchange::{Scheme, integrate, plant_me2};
-use crane_fmu_tests::{Run, closed_loop};
+use master::{Run, closed_loop};
 use studies::paper::{Case, Method};
 
 const H: f64 = 1e-3;

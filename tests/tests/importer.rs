@@ -5,7 +5,7 @@
 //! `F` at `t_0 … t_{N−1}`) equal with `==`.
 
 use crane::runner::Coupling;
-use crane_fmu_tests::{Fmus, closed_loop_with};
+use master::{Fmus, closed_loop_with};
 use studies::paper::{Case, H, Method, STEPS};
 
 /// The first sample where the FMU loop and the core runner differ, if any.

@@ -9,7 +9,7 @@ use model_description::read_entry;
 #[test]
 fn shipped_libraries_need_at_most_glibc_2_17_and_only_the_c_runtime() {
     for id in ["fmu_plant", "fmu_controller"] {
-        let fmu = crane_fmu_tests::fmu_dir().join(format!("{id}.fmu"));
+        let fmu = master::fmu_dir().join(format!("{id}.fmu"));
         let so = read_entry(&fmu, &format!("binaries/linux64/{id}.so"))
             .unwrap_or_else(|e| panic!("{e}: run scripts/package.sh"));
         let needs = needs(&so).unwrap();

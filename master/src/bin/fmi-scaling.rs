@@ -8,12 +8,12 @@
 //! Each figure is the median over 31 batches of the time per call (a batch lasts about
 //! 2 ms); prints both tables in markdown.
 //!
-//! `cargo run --release -p crane-fmu-tests --bin fmi-scaling` (FMUs from
+//! `cargo run --release -p master --bin fmi-scaling` (FMUs from
 //! `scripts/package.sh`).
 
-use crane_fmu_tests::{import, vr};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use master::{import, vr};
 use std::time::Instant;
 
 const H: f64 = 1e-3;

@@ -1,12 +1,12 @@
 //! One FMU of an FMI cross-check tree alone, as an importer runs it: reads
 //! `<dir>/<model>.fmu`, the options `<model>_ref.opt`, the inputs `<model>_in.csv` (if
 //! any) and the names and sample times of `<model>_ref.csv`, runs it through the `fmi`
-//! importer (`crane_fmu_tests::standalone`) and writes the same variables at the same
+//! importer (`master::standalone`) and writes the same variables at the same
 //! times to `<out.csv>`. `scripts/cross-check.sh` runs it for the Rust importer's results.
 //!
-//! `cargo run --release -p crane-fmu-tests --bin run-fmu -- <model dir> <out.csv>`
+//! `cargo run --release -p master --bin run-fmu -- <model dir> <out.csv>`
 
-use crane_fmu_tests::standalone::{Options, Table, run_alone};
+use master::standalone::{Options, Table, run_alone};
 use std::path::{Path, PathBuf};
 
 fn run(dir: &Path, out: &Path) -> Result<(), String> {

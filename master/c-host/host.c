@@ -34,7 +34,7 @@ static void *library_symbol(void *h, const char *name) {
 static const char *library_error(void) { return "LoadLibraryA failed"; }
 #elif defined(CRANE_STATIC_FMUS)
 /* Built with the FMUs' sources compiled in, each under FMI2_FUNCTION_PREFIX=<id>_, the
- * way a PLC or HIL build links its models: tests/c-host/static.c maps a library's path
+ * way a PLC or HIL build links its models: master/c-host/static.c maps a library's path
  * to its FMU and a name to its prefixed function (scripts/check-sources.sh). */
 #define PLATFORM "linux64"
 #define SUFFIX ".so"

@@ -2,7 +2,7 @@
 //! `.fmu` files, applies a load case (plant parameters only), couples them by
 //! Gauss–Seidel or Jacobi for 20 s at 1 ms, writes a CSV and prints the metrics.
 //!
-//! `cargo run --release -p crane-fmu-tests --bin crane-master -- <case> <method> <gs|jacobi> [out.csv]`
+//! `cargo run --release -p master --bin crane-master -- <case> <method> <gs|jacobi> [out.csv]`
 //! with case ∈ nominal, light-short, heavy-long, disturbed and method ∈ proposed_eps0.1,
 //! proposed_eps4, wu, lei. The FMUs come from `target/fmu` (`scripts/package.sh`).
 
@@ -42,7 +42,7 @@ fn parse(args: &[String]) -> Result<(Case, Method, Coupling, Option<String>), St
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = parse(&args).and_then(|(case, method, coupling, out)| {
-        let run = crane_fmu_tests::closed_loop(case, method, coupling, H, STEPS)?;
+        let run = master::closed_loop(case, method, coupling, H, STEPS)?;
         let mut csv = String::from("t,x,v,theta,omega,F_applied,F\n");
         for s in &run.samples {
             let [x, v, theta, omega, f_applied] = s.plant;

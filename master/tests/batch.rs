@@ -1,11 +1,11 @@
-//! Batch mode of the native master (`crane_fmu_tests::batch`, `crane-batch`): the paper's
+//! Batch mode of the native master (`master::batch`, `crane-batch`): the paper's
 //! 16 case × law runs give the reference runner's metrics exactly, bad tables are refused
 //! before anything runs with every problem named, and a failing point keeps its row.
 
 use crane::plant::DisturbanceModel;
 use crane::runner::Coupling;
-use crane_fmu_tests::batch::{Batch, Settings};
-use crane_fmu_tests::{Fmus, law_and_epsilon};
+use master::batch::{Batch, Settings};
+use master::{Fmus, law_and_epsilon};
 use studies::paper::{Case, Method};
 
 const KEYS: [&str; 5] = [

@@ -6,11 +6,11 @@
 //! the clock read itself (two back-to-back `Instant::now()`), which every figure
 //! includes once.
 //!
-//! `cargo run --release -p crane-fmu-tests --bin hil-latency -- [--steps N]`
+//! `cargo run --release -p master --bin hil-latency -- [--steps N]`
 //! (N = 1,000,000 by default, 1,000 s simulated; the FMUs from `scripts/package.sh`).
 
-use crane_fmu_tests::{Coupled, Fmus};
 use fmi::fmi2::instance::{CoSimulation, Common};
+use master::{Coupled, Fmus};
 use std::time::Instant;
 use studies::paper::{Case, H, Method};
 

@@ -3,22 +3,22 @@
 //! repetitions (after one untimed warm-up run). `tests/python/bench_closed_loop.py`
 //! calls it next to the fmpy masters.
 //!
-//! `cargo run --release -p crane-fmu-tests --bin bench-closed-loop -- <mode> [--reps N]`
+//! `cargo run --release -p master --bin bench-closed-loop -- <mode> [--reps N]`
 //!
 //! - `core`: `crane::runner::run` on a fresh plant and controller (no FMI);
-//! - `native`: `crane_fmu_tests::closed_loop_with` through the two `.fmu` files,
+//! - `native`: `master::closed_loop_with` through the two `.fmu` files,
 //!   imported once before timing (each run instantiates, initialises, steps and frees
 //!   both);
-//! - `native-import`: `crane_fmu_tests::closed_loop`, which also imports (unpacks and
+//! - `native-import`: `master::closed_loop`, which also imports (unpacks and
 //!   reads) both `.fmu` files in each run;
-//! - `batch`: one point of `crane_fmu_tests::batch` (the same case and law by its
+//! - `batch`: one point of `master::batch` (the same case and law by its
 //!   parameter values, instantiated, set, run, freed, its metrics computed), FMUs
 //!   imported once.
 
 use crane::plant::Plant;
 use crane::runner::{Coupling, run};
-use crane_fmu_tests::batch::{Batch, Settings};
-use crane_fmu_tests::{Fmus, closed_loop, closed_loop_with};
+use master::batch::{Batch, Settings};
+use master::{Fmus, closed_loop, closed_loop_with};
 use std::hint::black_box;
 use std::time::Instant;
 use studies::paper::{Case, H, Method, STEPS};

@@ -4,4 +4,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mkdir -p target/c-host
-cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host tests/c-host/host.c -ldl -lm
+cc -O2 -Wall -Wextra -Werror -ImodelDescription/headers -o target/c-host/host master/c-host/host.c -ldl -lm

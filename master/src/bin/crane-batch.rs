@@ -1,4 +1,4 @@
-//! Batch mode of the native master (`crane_fmu_tests::batch`): reads a CSV table of
+//! Batch mode of the native master (`master::batch`): reads a CSV table of
 //! points (a header of `<fmu>.<variable>` keys, one row of values per point), imports
 //! the two FMUs once, checks every point first (each refusal, as the FMU words it, is
 //! reported before anything runs), then runs the points in order and writes one CSV row
@@ -10,8 +10,8 @@
 //! [--check]` (defaults: `target/fmu`, checked current; 20 s, 1 ms, 0.05; `--check`:
 //! check the points and stop).
 
-use crane_fmu_tests::Fmus;
-use crane_fmu_tests::batch::{Batch, METRICS, Settings};
+use master::Fmus;
+use master::batch::{Batch, METRICS, Settings};
 use std::io::Write;
 use std::path::PathBuf;
 
