@@ -57,7 +57,7 @@ work=$root/opt/crane
 rm -rf "$work"
 mkdir -p "$work/tests/python" "$work/target/fmu" target/old-glibc
 cp target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu "$work/target/fmu/"
-cp tests/python/crane_master.py tests/python/glibc_runs.py "$work/tests/python/"
+cp scripts/python/crane_master.py tests/python/glibc_runs.py "$work/tests/python/"
 echo "in the $suite userland: $(in_root ldd --version | head -1), $(in_root /opt/venv/bin/python --version)"
 
 if [ -f target/fmu-native/fmu_plant.fmu ]; then

@@ -11,6 +11,7 @@
 # Usage: scripts/cross-check.sh [FMU_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib.sh
 
 PY=$(scripts/python-env.sh tests)
 cargo run --quiet --release -p studies --bin reference -- target/reference

@@ -37,3 +37,8 @@ need_what() {
     *) echo "the Debian package $spec" ;;
   esac
 }
+
+# The main job's Python (scripts/python: the fmpy master crane_master, the reference
+# runner's results, the report), importable by the tests' scripts that a script runs
+# (tests/python/platform_runs.py, cross_check.py, glibc_runs.py, the benchmarks).
+export PYTHONPATH="$PWD/scripts/python${PYTHONPATH:+:$PYTHONPATH}"

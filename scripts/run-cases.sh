@@ -11,4 +11,4 @@ out=${1:-out}
 PY=$(scripts/python-env.sh main)
 scripts/package.sh
 cargo run --quiet --release -p studies --bin reference -- target/reference
-"$PY" tests/python/run_cases.py "$out"
+"$PY" scripts/python/run_cases.py "$out"

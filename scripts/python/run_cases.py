@@ -3,7 +3,7 @@ packaged FMUs), the side-by-side table with the paper's numbers, a CSV per run, 
 figure per case comparing the methods, like the paper's Figures 3–14, and
 `report.html` (report.py): all of it in one self-contained page.
 
-Usage: python tests/python/run_cases.py <out dir>   (scripts/run-cases.sh does it all)
+Usage: python scripts/python/run_cases.py <out dir>   (scripts/run-cases.sh does it all)
 """
 
 import sys
