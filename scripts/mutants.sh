@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Mutation testing with cargo-mutants (pinned below; installed from the crate registry
-# if missing): every mutant cargo-mutants makes in crane/, fmi-export/, fmu-plant/ and
-# fmu-controller/ (.cargo/mutants.toml says which files), each judged by the tests that
-# run in-process on the mutated code:
-#   crane          crane's own tests (unit tests, tests/closed_loop.rs, tests/no_alloc.rs)
-#                  and the model crates' (FMU states of every law, through crane's
-#                  Persist), without the snapshots of docs/reproduction.md and
+# if missing): every mutant cargo-mutants makes in crane/, studies/ (the paper's
+# experiments), fmi-export/, fmu-plant/ and fmu-controller/ (.cargo/mutants.toml says
+# which files), each judged by the tests that run in-process on the mutated code:
+#   crane          crane's own tests, the studies' (studies/tests/closed_loop.rs,
+#                  no_alloc.rs) and the model crates' (FMU states of every law, through
+#                  crane's Persist), without the snapshots of docs/reproduction.md and
 #                  docs/deployment/map.csv, which only say that something changed;
+#   studies        its own tests, without those snapshots;
 #   fmi-export    fmi-export's tests and the model crates' (FMU states through the C
 #                  entry points in-process, golden XML, allocations);
 #   fmu-plant,     their own tests and fmi-export's.
@@ -63,7 +64,7 @@ crates=("$@")
 # The commit the mutants are made from (the working tree's changes, if any, come along).
 MUTANTS_COMMIT="$(git rev-parse HEAD)$(git diff --quiet HEAD || echo ' + uncommitted changes')"
 export MUTANTS_COMMIT
-[ ${#crates[@]} -gt 0 ] || crates=(crane fmi-export fmu-plant fmu-controller)
+[ ${#crates[@]} -gt 0 ] || crates=(crane studies fmi-export fmu-plant fmu-controller)
 # A merged report states HEAD's commit: the tree must be HEAD's (checked once: the reports
 # it writes change the tree).
 if { $since || [ -n "$part" ]; } && ! git diff --quiet HEAD; then
@@ -79,12 +80,14 @@ fi
 shipped=(-- -- --skip packing_twice_gives_the_bytes_of_the_shipped_fmu)
 for crate in "${crates[@]}"; do
   case "$crate" in
-    crane) tests=crane,fmu-plant,fmu-controller
+    crane) tests=crane,studies,fmu-plant,fmu-controller
       skip=(-- -- --skip committed_reproduction_is_current --skip the_committed_map_holds_what_the_study_measures_now
         --skip packing_twice_gives_the_bytes_of_the_shipped_fmu) ;;
+    studies) tests=studies
+      skip=(-- -- --skip committed_reproduction_is_current --skip the_committed_map_holds_what_the_study_measures_now) ;;
     fmi-export) tests=fmi-export,fmu-plant,fmu-controller skip=("${shipped[@]}") ;;
     fmu-plant|fmu-controller) tests=$crate,fmi-export skip=("${shipped[@]}") ;;
-    *) echo "unknown crate $crate: crane, fmi-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
+    *) echo "unknown crate $crate: crane, studies, fmi-export, fmu-plant, fmu-controller" >&2; exit 2 ;;
   esac
   if [ ${#list[@]} -gt 0 ]; then
     echo "$crate: $(cargo mutants --list -p "$crate" "${filter[@]}" | wc -l) mutants"
