@@ -1,12 +1,7 @@
 //! What the page's HTML and SVG text is made of: escaped text and `data:` URIs.
 
-/// `<`, `>`, `&`, `"` as entities.
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+/// `<`, `>`, `&`, `"` as entities (the charts' escape: one rule for all of a page's text).
+pub use charts::escape;
 
 /// Standard base64 (RFC 4648, with padding), for `data:` URIs.
 pub fn base64(bytes: &[u8]) -> String {

@@ -15,11 +15,11 @@ pub mod plot;
 
 use crate::ssv::{changed, describe};
 use crate::variable::{start, unit_of};
+use charts::{Panel, Series};
 use crane::runner::Coupling;
 use fmi_export::Model;
 use fmi_export::table::{Causality, Type, Value, Variable};
 use html::{base64, escape};
-use plot::{Panel, Series};
 use std::fmt::Write;
 use std::path::Path;
 use studies::paper::{Case, Method};
@@ -595,11 +595,11 @@ fn figure(runs: &[(Method, crane::runner::Trace)]) -> String {
         let pad = 0.1 * (hi - lo);
         panel.range = Some((lo - pad, hi + pad));
     }
-    plot::chart(
+    charts::chart(
         "nominal",
         "nominal case: m = 8 kg, L = 1.2 m, no friction",
         &panels,
-        t_end,
+        (0.0, t_end),
         900.0,
     )
 }

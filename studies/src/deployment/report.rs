@@ -804,87 +804,26 @@ fn seeds(out: &mut String) {
     );
 }
 
-/// One line of a plot: name, colour, points.
-type Series<'a> = (&'a str, &'a str, Vec<(f64, f64)>);
+/// One line of a figure: name, colour, points `(t, y)`.
+type Series<'a> = (&'a str, &'static str, Vec<(f64, f64)>);
 
-/// An SVG line plot of `series`.
-fn svg(title: &str, y_label: &str, series: &[Series]) -> String {
-    let (w, h, left, bottom) = (640.0, 300.0, 60.0, 40.0);
-    let all = series.iter().flat_map(|s| s.2.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for &(x, y) in all {
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
-    if y1 <= y0 {
-        y1 = y0 + 1.0;
-    }
-    let px = |x: f64| left + (x - x0) / (x1 - x0) * (w - left - 10.0);
-    let py = |y: f64| 20.0 + (y1 - y) / (y1 - y0) * (h - bottom - 20.0);
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
-         <rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n<text x=\"{left}\" y=\"14\">{title}</text>\n"
-    );
-    let _ = writeln!(
-        s,
-        "<line x1=\"{left}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{left}\" y1=\"20\" x2=\"{left}\" y2=\"{}\" stroke=\"black\"/>",
-        h - bottom,
-        w - 10.0,
-        h - bottom,
-        h - bottom
-    );
-    for k in 0..=4 {
-        let (xv, yv) = (
-            x0 + (x1 - x0) * k as f64 / 4.0,
-            y0 + (y1 - y0) * k as f64 / 4.0,
-        );
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{xv:.1}</text><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
-            px(xv),
-            h - bottom + 16.0,
-            left - 4.0,
-            py(yv) + 4.0,
-            format_tick(yv)
-        );
-    }
-    let _ = writeln!(
-        s,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">t [s]</text><text x=\"12\" y=\"{}\" transform=\"rotate(-90 12 {})\" text-anchor=\"middle\">{y_label}</text>",
-        (left + w) / 2.0,
-        h - 6.0,
-        h / 2.0,
-        h / 2.0
-    );
-    for (i, (name, colour, points)) in series.iter().enumerate() {
-        let path: Vec<String> = points
+/// A figure of `series` over `time` (the `charts` renderer, as the FMUs' pages draw), its
+/// file name `id`.svg.
+fn svg(id: &str, title: &str, y_label: &str, time: (f64, f64), series: &[Series]) -> String {
+    let panel = charts::Panel {
+        label: y_label.into(),
+        series: series
             .iter()
-            .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
-            .collect();
-        let _ = writeln!(
-            s,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"1\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{name}</text>",
-            path.join(" "),
-            w - 200.0,
-            36.0 + 14.0 * i as f64
-        );
-    }
-    s.push_str("</svg>\n");
-    s
-}
-
-fn format_tick(v: f64) -> String {
-    if v.abs() >= 100.0 {
-        format!("{v:.0}")
-    } else if v.abs() >= 1.0 {
-        format!("{v:.1}")
-    } else {
-        format!("{v:.3}")
-    }
+            .map(|(name, colour, points)| charts::Series {
+                label: (*name).into(),
+                color: colour,
+                line: points.clone(),
+                dashed: false,
+            })
+            .collect(),
+        range: None,
+    };
+    charts::chart(id, title, &[panel], time, 640.0)
 }
 
 /// Every `step`-th sample of `samples` as `(t, f(sample))`, finite ones only.
@@ -931,8 +870,10 @@ fn figures_section(out: &mut String, figures: &mut Vec<(String, String)>) {
     figures.push((
         "position.svg".into(),
         svg(
+            "position",
             "Cart position, nominal load (8 kg, 1.2 m)",
             "x [m]",
+            (0.0, super::SECONDS),
             &[
                 ("paper, R0", "#1f77b4", thin(&r0_paper, 20, |s| s.1)),
                 ("deployable, R1", "#d62728", thin(&r1_dep, 20, |s| s.1)),
@@ -944,8 +885,10 @@ fn figures_section(out: &mut String, figures: &mut Vec<(String, String)>) {
     figures.push((
         "swing.svg".into(),
         svg(
+            "swing",
             "Swing angle, nominal load",
             "θ [°]",
+            (0.0, super::SECONDS),
             &[
                 (
                     "paper, R0",
@@ -970,8 +913,10 @@ fn figures_section(out: &mut String, figures: &mut Vec<(String, String)>) {
     figures.push((
         "rest-force.svg".into(),
         svg(
+            "rest-force",
             "Force at rest (15-20 s), nominal load, every sample",
             "F [N]",
+            (15.0, super::SECONDS),
             &[
                 ("paper, R0", "#1f77b4", rest(&r0_paper)),
                 ("deployable, R1", "#d62728", rest(&r1_dep)),
