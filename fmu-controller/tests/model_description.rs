@@ -1,63 +1,38 @@
 //! The committed golden copy `modelDescription/fmu_controller.xml` is what the code renders:
-//! a change to the variable table must show up in review.
+//! a change to the variable table must show up in review (the checks both model crates
+//! share: `modelDescription/tests/support/golden.rs`).
 
 use fmu_controller::ControllerFmu;
 use model_description::ssv::Value;
 
+#[path = "../../modelDescription/tests/support/golden.rs"]
+mod golden;
+
+const CRATE: golden::Crate = golden::Crate {
+    dir: env!("CARGO_MANIFEST_DIR"),
+    id: "fmu_controller",
+    pack: "pack_controller",
+    component: "controller",
+};
+
 #[test]
 fn golden_model_description_is_current() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../modelDescription/fmu_controller.xml"
-    );
-    let golden = std::fs::read_to_string(path).unwrap();
-    let rendered = model_description::render::<ControllerFmu>().unwrap();
-    assert!(
-        golden == rendered,
-        "{path} is stale: run cargo run -p fmu-controller --features pack --bin pack_controller -- --xml {path}"
-    );
+    golden::fmi2_golden_is_current::<ControllerFmu>(&CRATE);
 }
 
 #[test]
-fn the_library_guid_is_the_xml_guid() {
-    let rendered = model_description::render::<ControllerFmu>().unwrap();
-    let guid = fmi_export::guid::<ControllerFmu>();
-    assert!(rendered.contains(&format!("guid=\"{guid}\"")));
+fn golden_fmi3_model_description_is_current_and_valid_against_the_schema() {
+    golden::fmi3_golden_is_current_and_valid::<ControllerFmu>(&CRATE);
 }
 
 #[test]
 fn packing_twice_gives_the_bytes_of_the_shipped_fmu() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let library = format!("{root}/target/x86_64-unknown-linux-gnu/ship/libfmu_controller.so");
-    let so = std::fs::read(&library)
-        .unwrap_or_else(|e| panic!("{library}: {e}: run scripts/package.sh"));
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let once = model_description::fmu_bytes::<ControllerFmu>(&so, dir, false).unwrap();
-    let twice = model_description::fmu_bytes::<ControllerFmu>(&so, dir, false).unwrap();
-    assert!(once == twice, "two packings differ");
-    let shipped = std::fs::read(format!("{root}/target/fmu/fmu_controller.fmu")).unwrap();
-    assert!(
-        once == shipped,
-        "target/fmu/fmu_controller.fmu is not what packing its library gives: run scripts/package.sh"
-    );
+    golden::packing_twice_gives_the_shipped_bytes::<ControllerFmu>(&CRATE);
 }
 
 #[test]
 fn the_shipped_parameter_sets_are_current_and_set_what_they_say() {
-    for set in <ControllerFmu as fmi_export::Model>::PARAMETER_SETS {
-        let path = format!(
-            "{}/../modelDescription/{}.ssv",
-            env!("CARGO_MANIFEST_DIR"),
-            set.name
-        );
-        let committed = std::fs::read_to_string(&path).unwrap();
-        if let Err(e) = model_description::ssv::verify(&committed, set, "controller.") {
-            panic!(
-                "{e}: run cargo run -p fmu-controller --features pack --bin pack_controller -- --ssv {} {path}",
-                set.name
-            );
-        }
-    }
+    golden::parameter_sets_are_current::<ControllerFmu>(&CRATE);
 }
 
 #[test]
@@ -170,28 +145,4 @@ fn the_documentation_page_explains_the_law_and_every_code() {
         e.contains("estimator: no meaning of code 3 (levant)"),
         "{e}"
     );
-}
-
-#[test]
-fn golden_fmi3_model_description_is_current_and_valid_against_the_schema() {
-    use fmi_export::instance::Standard;
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../modelDescription/fmi3/fmu_controller.xml"
-    );
-    let golden = std::fs::read_to_string(path).unwrap();
-    let rendered = model_description::render_for::<ControllerFmu>(Standard::Fmi3).unwrap();
-    assert!(
-        golden == rendered,
-        "{path} is stale: run cargo run -p fmu-controller --features pack --bin pack_controller -- --fmi3 --xml {path}"
-    );
-    let token = fmi_export::guid::<ControllerFmu>();
-    assert!(rendered.contains(&format!("instantiationToken=\"{token}\"")));
-    model_description::validate_schema(&rendered, Standard::Fmi3).unwrap();
-    // The FMI 2.0 XML against its schema too, and a broken one refused.
-    let fmi2 = model_description::render::<ControllerFmu>().unwrap();
-    model_description::validate_schema(&fmi2, Standard::Fmi2).unwrap();
-    let broken = rendered.replace("causality=\"output\"", "causality=\"outflow\"");
-    let e = model_description::validate_schema(&broken, Standard::Fmi3).unwrap_err();
-    assert!(e.contains("outflow"), "{e}");
 }
