@@ -8,7 +8,7 @@
 # closed loop once (nominal crane, the paper's law at its defaults, 1 ms) and replays
 # each FMU's side of it (set inputs, fmi2DoStep, get outputs), the builds alternating in
 # every round, median of the rounds; the plant also against the plain C RK4 floor
-# (tests/benches/c/crane_rk4.c). Rows: the earlier build, the work tree at its defaults,
+# (master/c-host/crane_rk4.c). Rows: the earlier build, the work tree at its defaults,
 # the shipped (zig-linked, target/fmu) libraries, and the work tree with the deployable
 # set on the controller and the rig set on the plant.
 # Then the same replay counted under callgrind for each build (instructions per step,

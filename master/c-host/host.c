@@ -8,7 +8,7 @@
  *       then, R rounds, configurations alternating within each round, each FMU replays its
  *       side of that record: set its inputs, fmi2DoStep, get its outputs, N times, timed as
  *       a whole. The plant is also compared with a plain C RK4 of the same crane
- *       (tests/benches/c/crane_rk4.c) in the same rounds. Prints the median ns per step of
+ *       (master/c-host/crane_rk4.c) in the same rounds. Prints the median ns per step of
  *       each and the ratios to the first configuration.
  *
  *   host count CALL FMU [--steps N] DIR [ASSIGN...]
@@ -80,7 +80,7 @@ static const char *library_error(void) { return dlerror(); }
 #define HAVE_CALLGRIND 0
 #endif
 
-#include "../benches/c/crane_rk4.c"
+#include "crane_rk4.c"
 
 #define H 1e-3
 #define MAX_ASSIGN 64

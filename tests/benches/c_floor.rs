@@ -1,5 +1,5 @@
 //! The plant's 1 ms step (10 RK4 sub-steps, nominal crane, no disturbance) three ways
-//! in one criterion group: the plain C RK4 of `benches/c/crane_rk4.c` compiled with
+//! in one criterion group: the plain C RK4 of `master/c-host/crane_rk4.c` compiled with
 //! -O2 (the compute floor), `fmi2DoStep` of the packaged plant FMU through its C ABI
 //! (loaded with the `fmi` importer), and `crane::plant::Plant::step` called directly.
 //!

@@ -1,4 +1,4 @@
-//! The compute floor of the plant step: `benches/c/crane_rk4.c`, the same RK4 of the
+//! The compute floor of the plant step: `master/c-host/crane_rk4.c`, the same RK4 of the
 //! same crane equations as `crane::plant` (no disturbance model) in plain C, compiled
 //! with -O2 by `build.rs`. Benchmarked against the plant FMU in `benches/c_floor.rs`;
 //! the test below checks that both compute the same states (to 1e-12: GCC turns the
@@ -25,7 +25,7 @@ struct CState {
     omega: f64,
 }
 
-// The signature of `crane_rk4_step` in `benches/c/crane_rk4.c`, linked by `build.rs`.
+// The signature of `crane_rk4_step` in `master/c-host/crane_rk4.c`, linked by `build.rs`.
 unsafe extern "C" {
     fn crane_rk4_step(
         p: *const CParams,
