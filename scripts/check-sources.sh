@@ -20,8 +20,9 @@
 #     target/source-sanitized/, CRANE_FMU_DIR): any finding fails.
 # Packs the source-code FMUs first (target/fmu-source/, fmi3/ beside; the module and
 # the armv7 libraries from scripts/build-sources.sh, the ship library of
-# scripts/package.sh beside them), and runs their own armv7 library (binaries/
-# aarch32-linux, zig cc against glibc 2.17) under qemu-arm too.
+# scripts/package.sh beside them), and runs their own armv7 libraries (binaries/
+# aarch32-linux, zig cc against glibc 2.17) under qemu-arm too, of both standards (the
+# FMI 3.0 ones through the host's run3: the 16 loops bit for bit with FMI 2.0's).
 # Installs what is missing (clang-14, the armhf cross compiler and libc, qemu-user-static;
 # build-sources.sh its own). Ends with "source FMUs: N passed, M failed".
 # Usage: scripts/check-sources.sh
@@ -115,6 +116,17 @@ for id in fmu_plant fmu_controller fmu_panic; do
 done
 runs "armv7, the FMUs' own binaries/aarch32-linux (zig cc, glibc 2.17), under qemu-arm" \
   "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "$work/shipped-armv7"
+# The FMI 3.0 FMUs' own armv7 libraries (FMI 3.0's functions alone): their 16 loops
+# through `host run3` against this machine's FMI 2.0 libraries.
+mkdir -p "$work/shipped-armv7-fmi3"
+for id in fmu_plant fmu_controller; do
+  unzip -q "$out/fmi3/$id.fmu" -d "$work/shipped-armv7-fmi3/$id"
+done
+(cd tests/python && "$PY" platform_runs.py --fmi3 \
+  "armv7 FMI 3.0, the FMUs' own binaries/aarch32-linux (zig cc, glibc 2.17), under qemu-arm" \
+  ../../target/c-host/host "../../$work/native" \
+  "qemu-arm-static -L /usr/arm-linux-gnueabihf ../../$work/armv7/host" "../../$work/shipped-armv7-fmi3") |
+  tee -a "$log"
 
 phase "one static executable"
 # One executable: every FMU's archive, each under its prefix.

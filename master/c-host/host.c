@@ -1,5 +1,5 @@
 /* A small C host of the shipped FMU libraries, as a user's C tool chain calls them: dlopen,
- * the standards' own headers, no importer in between. Two jobs:
+ * the standards' own headers, no importer in between:
  *
  *   host time [--rounds R] [--steps N] -- LABEL DIR [ASSIGN...] [-- LABEL DIR [ASSIGN...]]...
  *       Each configuration is a build (DIR holds the unpacked FMI 2.0 fmu_plant/ and
@@ -18,6 +18,15 @@
  *       fmi2GetDerivatives sets the recorded plant states (fmi2SetContinuousStates) and
  *       the recorded force under Model Exchange and asks for the derivatives.
  *
+ *   host run [--steps N] [--split K] [--save FILE | --load FILE] DIR [ASSIGN...]
+ *   host run3 [--steps N] DIR [ASSIGN...]
+ *       The Gauss-Seidel closed loop through both FMUs of DIR, FMI 2.0 (run) or the FMI 3.0
+ *       FMUs' own libraries (run3, binaries/<FMI 3.0 platform>): prints a digest of every
+ *       exchanged value's bits and the last values, the same line for the same bits in
+ *       either standard; run saves or loads both FMUs' serialized states at step K.
+ *   host panic DIR
+ *       The test-only panic FMU: fmi2Error, and the host lives on.
+ *
  * ASSIGN is FMU.TYPE.VR=VALUE, FMU plant or controller, TYPE r (Real/Float64),
  * i (Integer/Int32) or b (Boolean), applied before initialisation. Any status other than
  * OK stops the host with the call's name (exit 1). */
@@ -26,6 +35,7 @@
 /* Built by x86_64-w64-mingw32-gcc: the FMU's DLL from binaries/win64 (run under wine). */
 #include <windows.h>
 #define PLATFORM "win64"
+#define PLATFORM3 "x86_64-windows"
 #define SUFFIX ".dll"
 static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
 static void *library_symbol(void *h, const char *name) {
@@ -37,6 +47,7 @@ static const char *library_error(void) { return "LoadLibraryA failed"; }
  * way a PLC or HIL build links its models: master/c-host/static.c maps a library's path
  * to its FMU and a name to its prefixed function (scripts/check-sources.sh). */
 #define PLATFORM "linux64"
+#define PLATFORM3 "x86_64-linux"
 #define SUFFIX ".so"
 void *crane_static_open(const char *path);
 void *crane_static_symbol(void *fmu, const char *name);
@@ -49,12 +60,15 @@ static const char *library_error(void) { return "not one of the FMUs linked in";
 /* Built by zig cc for aarch64-linux-gnu (run under qemu-aarch64): FMI 2.0.5 §2.3 takes
  * FMI 3.0's platform tuple for platforms other than 32/64-bit x86. */
 #define PLATFORM "aarch64-linux"
+#define PLATFORM3 "aarch64-linux"
 #elif defined(__arm__)
 /* Built for armv7 hard-float (run under qemu-arm): the source-code FMU's library, in
  * FMI 3.0's aarch32-linux (docs/portability.md says why FMI 2.0 takes it too). */
 #define PLATFORM "aarch32-linux"
+#define PLATFORM3 "aarch32-linux"
 #else
 #define PLATFORM "linux64"
+#define PLATFORM3 "x86_64-linux"
 #endif
 #define SUFFIX ".so"
 /* RTLD_LOCAL: builds of the same FMU export the same names and must not meet. */
@@ -199,9 +213,11 @@ static void read_description(const char *dir, char *guid, int *has_sensors) {
   size_t n = fread(xml, 1, sizeof xml - 1, f);
   fclose(f);
   xml[n] = 0;
+  /* FMI 2.0's guid, or FMI 3.0's instantiationToken (the same hash of the table). */
   const char *g = strstr(xml, " guid=\"");
-  if (!g) die("no guid in modelDescription.xml");
-  g += 7;
+  if (g) g += 7;
+  else if ((g = strstr(xml, " instantiationToken=\"")) != NULL) g += 21;
+  else die("no guid or instantiationToken in modelDescription.xml");
   const char *end = strchr(g, '"');
   if (!end || end - g >= 127) die("bad guid");
   memcpy(guid, g, (size_t)(end - g));
@@ -250,6 +266,29 @@ static void load(Lib *lib, const char *build, int fmu) {
   lib->set_int32 = library_symbol(h, "fmi3SetInt32");
   lib->set_boolean3 = library_symbol(h, "fmi3SetBoolean");
   lib->do_step3 = library_symbol(h, "fmi3DoStep");
+}
+
+/* An FMI 3.0 FMU's library, binaries/PLATFORM3/: its FMI 3.0 functions alone (a library
+ * of one standard, as the source-code FMUs' armv7 ones are). */
+static void load3(Lib *lib, const char *build, int fmu) {
+  char dir[4096], so[8192];
+  snprintf(dir, sizeof dir, "%s/%s", build, FMU_NAME[fmu]);
+  snprintf(so, sizeof so, "%s/binaries/" PLATFORM3 "/%s" SUFFIX, dir, FMU_NAME[fmu]);
+  read_description(dir, lib->guid, &lib->has_sensors);
+  void *h = open_library(so);
+  if (!h) {
+    fprintf(stderr, "host: %s: %s\n", so, library_error());
+    exit(1);
+  }
+  lib->instantiate3 = sym(h, "fmi3InstantiateCoSimulation");
+  lib->free_instance3 = sym(h, "fmi3FreeInstance");
+  lib->enter_init3 = sym(h, "fmi3EnterInitializationMode");
+  lib->exit_init3 = sym(h, "fmi3ExitInitializationMode");
+  lib->set_float64 = sym(h, "fmi3SetFloat64");
+  lib->get_float64 = sym(h, "fmi3GetFloat64");
+  lib->set_int32 = sym(h, "fmi3SetInt32");
+  lib->set_boolean3 = sym(h, "fmi3SetBoolean");
+  lib->do_step3 = sym(h, "fmi3DoStep");
 }
 
 static void load_fmu_pair(Config *c, const char *build) {
@@ -512,6 +551,50 @@ static int cmd_run(int argc, char **argv) {
   return 0;
 }
 
+/* The Gauss-Seidel closed loop of `run` through the FMI 3.0 libraries of DIR's FMI 3.0
+ * FMUs (binaries/PLATFORM3), from step 0: the same digest as `run` prints for the same
+ * bits, so that an FMI 3.0 build compares with an FMI 2.0 one. */
+static int cmd_run3(int argc, char **argv) {
+  int steps = 20000, i = 0;
+  for (; i + 1 < argc && argv[i][0] == '-'; i += 2) {
+    if (!strcmp(argv[i], "--steps")) steps = atoi(argv[i + 1]);
+    else usage();
+  }
+  if (i >= argc || steps < 0) usage();
+  static Config c;
+  c.label = argv[i];
+  load3(&c.lib[0], argv[i], 0);
+  load3(&c.lib[1], argv[i], 1);
+  for (i++; i < argc; i++) parse_assign(&c, argv[i]);
+  fmi3Instance inst[2] = {start3(&c, 0), start3(&c, 1)};
+  const Lib *pl = &c.lib[0], *kl = &c.lib[1];
+  const fmi3ValueReference sensed[5] = {27, 21, 28, 23, 24}, truth[2] = {20, 22};
+  uint64_t h = 0xcbf29ce484222325ULL;
+  double y[5], x_theta[2], force = 0.0;
+  fmi3Boolean event, terminate, early;
+  fmi3Float64 last;
+  for (int k = 0; k < steps; k++) {
+    double t = k * H;
+    check3(pl->get_float64(inst[0], sensed, 5, y, 5), "fmi3GetFloat64 (plant)");
+    check3(kl->set_float64(inst[1], CONTROLLER_IN, 5, y, 5), "fmi3SetFloat64 (controller)");
+    check3(kl->do_step3(inst[1], t, H, fmi3True, &event, &terminate, &early, &last),
+           "fmi3DoStep (controller)");
+    check3(kl->get_float64(inst[1], &CONTROLLER_F, 1, &force, 1), "fmi3GetFloat64 (controller)");
+    check3(pl->set_float64(inst[0], &PLANT_F, 1, &force, 1), "fmi3SetFloat64 (plant)");
+    check3(pl->do_step3(inst[0], t, H, fmi3True, &event, &terminate, &early, &last),
+           "fmi3DoStep (plant)");
+    check3(pl->get_float64(inst[0], truth, 2, x_theta, 2), "fmi3GetFloat64 (plant)");
+    h = digest(h, y, 5);
+    h = digest(h, x_theta, 2);
+    h = digest(h, &force, 1);
+  }
+  printf("steps %d..%d digest %016llx x %a theta %a F %a\n", 0, steps, (unsigned long long)h,
+         x_theta[0], x_theta[1], force);
+  pl->free_instance3(inst[0]);
+  kl->free_instance3(inst[1]);
+  return 0;
+}
+
 /* The test-only panic FMU (tests/fmu-panic) of DIR/fmu_panic: its model panics in
  * fmi2DoStep (trigger = 1); the call must return fmi2Error, the instance must then be
  * freed without harm, and this host must go on (a second instance steps normally). */
@@ -572,6 +655,7 @@ static void usage(void) {
   die("usage: host time [--rounds R] [--steps N] -- LABEL DIR [ASSIGN...] [-- ...]\n"
       "       host count CALL FMU [--steps N] DIR [ASSIGN...]\n"
       "       host run [--steps N] [--split K] [--save FILE | --load FILE] DIR [ASSIGN...]\n"
+      "       host run3 [--steps N] DIR [ASSIGN...]\n"
       "       host panic DIR");
 }
 
@@ -703,6 +787,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "time")) return cmd_time(argc - 2, argv + 2);
   if (!strcmp(argv[1], "count")) return cmd_count(argc - 2, argv + 2);
   if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "run3")) return cmd_run3(argc - 2, argv + 2);
   if (!strcmp(argv[1], "panic")) return cmd_panic(argc - 2, argv + 2);
   usage();
   return 2;

@@ -83,12 +83,17 @@ def judge(budget: Budget, measured: int) -> tuple[bool, str]:
 
 
 def variables(description: Path) -> dict[str, tuple[str, int]]:
-    """name -> (host type letter, value reference) of a modelDescription.xml."""
+    """name -> (host type letter, value reference) of a modelDescription.xml, FMI 2.0
+    (ScalarVariable with its type child) or FMI 3.0 (a Float64, Int32 or Boolean element)."""
     out = {}
-    for v in ET.parse(description).getroot().iter("ScalarVariable"):
+    root = ET.parse(description).getroot()
+    for v in root.iter("ScalarVariable"):
         for child, letter in (("Real", "r"), ("Integer", "i"), ("Boolean", "b")):
             if v.find(child) is not None:
                 out[v.get("name")] = (letter, int(v.get("valueReference")))
+    for element, letter in (("Float64", "r"), ("Int32", "i"), ("Boolean", "b")):
+        for v in root.iterfind(f"ModelVariables/{element}"):
+            out[v.get("name")] = (letter, int(v.get("valueReference")))
     return out
 
 

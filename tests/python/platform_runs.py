@@ -8,9 +8,13 @@ leave the host running. A thin client: the host does the stepping, this only cho
 the runs and compares what the hosts print.
 
 Usage: python platform_runs.py NAME "HOST..." DIR "OTHER_HOST..." OTHER_DIR WORK
+       python platform_runs.py --fmi3 NAME "HOST..." DIR "OTHER_HOST..." OTHER_DIR
   HOST...: the command of this machine's host (e.g. target/c-host/host), DIR its unpacked
   FMUs (fmu_plant/, fmu_controller/, fmu_panic/); OTHER_HOST... and OTHER_DIR the same for
   the platform NAME (e.g. "wine64 host.exe"); WORK a directory for the state files.
+  --fmi3: OTHER_DIR holds FMI 3.0 FMUs (fmu_plant/, fmu_controller/), whose own libraries
+  (`host run3`) must give the 16 loops of this machine's FMI 2.0 ones bit for bit (the
+  states and the panic FMU are FMI 2.0's, checked by the first form).
 """
 
 import re
@@ -26,8 +30,8 @@ SPLIT = 7000
 STATE_RUNS = [("nominal", "proposed_eps4"), ("disturbed", "lei")]
 
 
-def run(host, build, args, values):
-    cmd = [*host, "run", *args, str(build), *assignments(Path(build), values)]
+def run(host, build, args, values, command="run"):
+    cmd = [*host, command, *args, str(build), *assignments(Path(build), values)]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"{shlex.join(cmd)} failed:\n{done.stdout}{done.stderr}")
@@ -77,7 +81,28 @@ def main(name, host, build, other, other_build, work):
     return 1 if failed else 0
 
 
+def main3(name, host, build, other, other_build):
+    """The 16 loops of this machine's FMI 2.0 FMUs against the FMI 3.0 ones of NAME."""
+    host, other = shlex.split(host), shlex.split(other)
+    failed = 0
+    print(f"| case | method | this machine (FMI 2.0) | {name} | |")
+    print("|---|---|---|---|---|")
+    for case in CASES:
+        for method in METHODS:
+            values = values_of(case, method)
+            a, b = run(host, build, [], values), run(other, other_build, [], values, "run3")
+            same = a == b
+            failed += not same
+            print(f"| {case} | {method} | `{a.split(' x ')[0]}` | "
+                  f"{'the same bits' if same else '`' + b + '`'} | {'ok' if same else 'DIFFERENT'} |")
+    total = len(CASES) * len(METHODS)
+    print(f"platform {name}: {total - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
 if __name__ == "__main__":
+    if len(sys.argv) == 7 and sys.argv[1] == "--fmi3":
+        sys.exit(main3(*sys.argv[2:]))
     if len(sys.argv) != 7:
         sys.exit(__doc__)
     sys.exit(main(*sys.argv[1:]))
