@@ -47,7 +47,10 @@ if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 
   rustup component add rustfmt clippy
 fi
 source scripts/lib.sh
-need libclang-dev valgrind:valgrind debootstrap:debootstrap libxml2-utils:xmllint
+# --quick needs what its tests build and run (bindgen's libclang for the fmi importer of
+# the crates' dev-dependencies, xmllint for the schema tests); the whole suite more.
+need libclang-dev libxml2-utils:xmllint
+$quick || need valgrind:valgrind debootstrap:debootstrap
 export CRANE_TOOLS_PROFILE=dev
 
 if $quick; then

@@ -225,16 +225,22 @@ static void read_description(const char *dir, char *guid, int *has_sensors) {
   *has_sensors = strstr(xml, "name=\"x_meas\"") != NULL;
 }
 
-static void load(Lib *lib, const char *build, int fmu) {
+/* BUILD/<id>: reads its description into LIB and opens binaries/PLATFORM_DIR/<id>. */
+static void *open_fmu(Lib *lib, const char *build, int fmu, const char *platform_dir) {
   char dir[4096], so[8192];
   snprintf(dir, sizeof dir, "%s/%s", build, FMU_NAME[fmu]);
-  snprintf(so, sizeof so, "%s/binaries/" PLATFORM "/%s" SUFFIX, dir, FMU_NAME[fmu]);
+  snprintf(so, sizeof so, "%s/binaries/%s/%s" SUFFIX, dir, platform_dir, FMU_NAME[fmu]);
   read_description(dir, lib->guid, &lib->has_sensors);
   void *h = open_library(so);
   if (!h) {
     fprintf(stderr, "host: %s: %s\n", so, library_error());
     exit(1);
   }
+  return h;
+}
+
+static void load(Lib *lib, const char *build, int fmu) {
+  void *h = open_fmu(lib, build, fmu, PLATFORM);
   lib->instantiate = sym(h, "fmi2Instantiate");
   lib->free_instance = sym(h, "fmi2FreeInstance");
   lib->setup = sym(h, "fmi2SetupExperiment");
@@ -271,15 +277,7 @@ static void load(Lib *lib, const char *build, int fmu) {
 /* An FMI 3.0 FMU's library, binaries/PLATFORM3/: its FMI 3.0 functions alone (a library
  * of one standard, as the source-code FMUs' armv7 ones are). */
 static void load3(Lib *lib, const char *build, int fmu) {
-  char dir[4096], so[8192];
-  snprintf(dir, sizeof dir, "%s/%s", build, FMU_NAME[fmu]);
-  snprintf(so, sizeof so, "%s/binaries/" PLATFORM3 "/%s" SUFFIX, dir, FMU_NAME[fmu]);
-  read_description(dir, lib->guid, &lib->has_sensors);
-  void *h = open_library(so);
-  if (!h) {
-    fprintf(stderr, "host: %s: %s\n", so, library_error());
-    exit(1);
-  }
+  void *h = open_fmu(lib, build, fmu, PLATFORM3);
   lib->instantiate3 = sym(h, "fmi3InstantiateCoSimulation");
   lib->free_instance3 = sym(h, "fmi3FreeInstance");
   lib->enter_init3 = sym(h, "fmi3EnterInitializationMode");

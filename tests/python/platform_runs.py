@@ -42,21 +42,28 @@ def values_of(case, method):
     return {"fmu_plant": CASES[case], "fmu_controller": METHODS[method]}
 
 
-def main(name, host, build, other, other_build, work):
-    host, other = shlex.split(host), shlex.split(other)
-    work = Path(work)
-    work.mkdir(parents=True, exist_ok=True)
+def loops(label, host, build, name, other, other_build, command):
+    """The 16 loops on both hosts (the other's through `command`), as a table; how many
+    differ."""
     failed = 0
-    print(f"| case | method | this machine | {name} | |")
+    print(f"| case | method | {label} | {name} | |")
     print("|---|---|---|---|---|")
     for case in CASES:
         for method in METHODS:
             values = values_of(case, method)
-            a, b = run(host, build, [], values), run(other, other_build, [], values)
+            a, b = run(host, build, [], values), run(other, other_build, [], values, command)
             same = a == b
             failed += not same
             print(f"| {case} | {method} | `{a.split(' x ')[0]}` | "
                   f"{'the same bits' if same else '`' + b + '`'} | {'ok' if same else 'DIFFERENT'} |")
+    return failed
+
+
+def main(name, host, build, other, other_build, work):
+    host, other = shlex.split(host), shlex.split(other)
+    work = Path(work)
+    work.mkdir(parents=True, exist_ok=True)
+    failed = loops("this machine", host, build, name, other, other_build, "run")
     for case, method in STATE_RUNS:
         values = values_of(case, method)
         whole = run(host, build, ["--split", str(SPLIT)], values)
@@ -84,17 +91,7 @@ def main(name, host, build, other, other_build, work):
 def main3(name, host, build, other, other_build):
     """The 16 loops of this machine's FMI 2.0 FMUs against the FMI 3.0 ones of NAME."""
     host, other = shlex.split(host), shlex.split(other)
-    failed = 0
-    print(f"| case | method | this machine (FMI 2.0) | {name} | |")
-    print("|---|---|---|---|---|")
-    for case in CASES:
-        for method in METHODS:
-            values = values_of(case, method)
-            a, b = run(host, build, [], values), run(other, other_build, [], values, "run3")
-            same = a == b
-            failed += not same
-            print(f"| {case} | {method} | `{a.split(' x ')[0]}` | "
-                  f"{'the same bits' if same else '`' + b + '`'} | {'ok' if same else 'DIFFERENT'} |")
+    failed = loops("this machine (FMI 2.0)", host, build, name, other, other_build, "run3")
     total = len(CASES) * len(METHODS)
     print(f"platform {name}: {total - failed} passed, {failed} failed")
     return 1 if failed else 0

@@ -31,19 +31,25 @@ impl Crate {
     fn root(&self) -> String {
         format!("{}/..", self.dir)
     }
+
+    /// `modelDescription/<file>` is `rendered`; else the packing binary's `ARGS <path>`
+    /// renders it anew.
+    fn committed_is(&self, file: &str, rendered: &str, args: &str) {
+        let path = format!("{}/modelDescription/{file}", self.root());
+        let golden = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            golden == rendered,
+            "{path} is stale: run {}",
+            self.command(&format!("{args} {path}"))
+        );
+    }
 }
 
 /// `modelDescription/<id>.xml` (FMI 2.0) is what the code renders, and carries the GUID
 /// the library computes.
 pub fn fmi2_golden_is_current<M: Model>(c: &Crate) {
-    let path = format!("{}/modelDescription/{}.xml", c.root(), c.id);
-    let golden = std::fs::read_to_string(&path).unwrap();
     let rendered = model_description::render::<M>().unwrap();
-    assert!(
-        golden == rendered,
-        "{path} is stale: run {}",
-        c.command(&format!("--xml {path}"))
-    );
+    c.committed_is(&format!("{}.xml", c.id), &rendered, "--xml");
     let guid = fmi_export::guid::<M>();
     assert!(rendered.contains(&format!("guid=\"{guid}\"")));
 }
@@ -52,14 +58,8 @@ pub fn fmi2_golden_is_current<M: Model>(c: &Crate) {
 /// token, and both standards' renderings are valid against their schemas (a broken one
 /// is refused).
 pub fn fmi3_golden_is_current_and_valid<M: Model>(c: &Crate) {
-    let path = format!("{}/modelDescription/fmi3/{}.xml", c.root(), c.id);
-    let golden = std::fs::read_to_string(&path).unwrap();
     let rendered = model_description::render_for::<M>(Standard::Fmi3).unwrap();
-    assert!(
-        golden == rendered,
-        "{path} is stale: run {}",
-        c.command(&format!("--fmi3 --xml {path}"))
-    );
+    c.committed_is(&format!("fmi3/{}.xml", c.id), &rendered, "--fmi3 --xml");
     let token = fmi_export::guid::<M>();
     assert!(rendered.contains(&format!("instantiationToken=\"{token}\"")));
     model_description::validate_schema(&rendered, Standard::Fmi3).unwrap();
