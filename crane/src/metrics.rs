@@ -1,4 +1,4 @@
-//! Performance metrics of the paper's Tables 1 and 2 (SPEC §4).
+//! Performance metrics of the paper's Tables 1 and 2.
 //!
 //! ```text
 //! t_s   = the earliest sample time after which |x − P_d| ≤ band·|P_d| until the end

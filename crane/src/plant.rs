@@ -1,4 +1,4 @@
-//! The overhead crane: a cart with a suspended payload (paper §2.2, SPEC §1).
+//! The overhead crane: a cart with a suspended payload (paper §2.2).
 //!
 //! State `x` (cart position), `v = ẋ`, `θ` (swing, 0 = hanging down), `ω = θ̇`;
 //! input `F` on the cart; parameters `M`, `m`, `L`, `g`.
@@ -15,7 +15,7 @@
 //! θ̈ = [d2/(m L) − cosθ·ẍ − g sinθ] / L
 //! ```
 //!
-//! Disturbance model of paper §6.4 (signs reconstructed, SPEC §1), both dissipative:
+//! Disturbance model of paper §6.4 (signs reconstructed so that both dissipate; the power-balance test checks them):
 //!
 //! ```text
 //! d1 = −( 5.5 ẋ + 5 tanh(50 ẋ) + 2 ẋ|ẋ| + 0.5 L θ̇ cosθ )

@@ -1,6 +1,6 @@
 //! The closed-loop reference runner: a plant and a controller coupled at
 //! communication points `t_k = k·h`, as an FMI master couples the two FMUs
-//! (SPEC §5).
+//! (the README's "How to couple them").
 //!
 //! ```text
 //! Gauss–Seidel (controller first):  F_k = C(y(t_k));  plant over [t_k, t_k+h] with F_k

@@ -1,4 +1,4 @@
-//! Reference trajectory with the anti-sway term (paper §5, eq. 23; SPEC §3).
+//! Reference trajectory with the anti-sway term (paper §5, eq. 23).
 //!
 //! ```text
 //! a = 2 k_a t / k_v − ϵ,   b = 2 P_d k_a / k_v²
@@ -47,7 +47,7 @@ pub struct TrajectoryParams {
 impl TrajectoryParams {
     /// `ϵ` as printed in the paper (§6).
     pub const EPSILON_PRINTED: f64 = 0.1;
-    /// `ϵ` that reproduces the paper's settling times (SPEC §4; the ϵ scan in
+    /// `ϵ` that reproduces the paper's settling times (the ϵ scan in
     /// `docs/reproduction.md` measures it).
     pub const EPSILON_REPRODUCED: f64 = 4.0;
 
@@ -258,7 +258,7 @@ mod tests {
 
     #[test]
     fn starts_where_the_discrepancy_says() {
-        // SPEC §4: ϵ = 0.1 puts x_r(0) ≈ 0.27 m; ϵ = 4 starts at rest at 0.
+        // docs/reproduction.md, section A: ϵ = 0.1 puts x_r(0) ≈ 0.27 m; ϵ = 4 starts at rest at 0.
         assert!((paper(0.1).smooth(0.0).x - 0.2695).abs() < 1e-3);
         assert!(paper(4.0).smooth(0.0).x.abs() < 1e-3);
     }

@@ -1,13 +1,13 @@
 //! Baseline of Lei et al. [29]: a disturbance-observer-based nonlinear controller,
 //! reconstructed as a partial feedback linearisation with a super-twisting term,
-//! with the *nominal* model (SPEC §4; reasoning in `docs/baselines.md`).
+//! with the *nominal* model (reasoning in `docs/baselines.md`).
 //!
 //! With `q1 = x − P_d`, `q2 = θ`, `p1 = ẋ`, `p2 = θ̇`, an outer law `u = −(P + D)` and
 //!
 //! ```text
 //! reading G (default): P = k_p α1 q1 − α2 L sin q2,      D = k_d α1 p1 − α2 L p2 cos q2,
 //!                      s = P / k_p + D / k_d
-//! reading R (SPEC §4): P = k_p (α1 q1 − α2 L sin q2),    D = k_d (α1 p1 − α2 L p2 cos q2),
+//! reading R (`docs/baselines.md`): P = k_p (α1 q1 − α2 L sin q2),    D = k_d (α1 p1 − α2 L p2 cos q2),
 //!                      s = P + D
 //! F = (M + m sin²q2) u − m sin q2 (g cos q2 + L p2²) − k1 |s|^½ sgn(s) − k2 ∫₀ᵗ sgn(s) dτ
 //! ```
@@ -28,7 +28,7 @@ pub enum LeiReading {
     /// Reading G: `k_p`, `k_d` multiply the cart terms only (default).
     #[default]
     GainsOnCart,
-    /// Reading R of SPEC §4: `k_p`, `k_d` multiply `χ`, `χ̇`.
+    /// Reading R (`docs/baselines.md`): `k_p`, `k_d` multiply `χ`, `χ̇`.
     GainsOnChi,
 }
 

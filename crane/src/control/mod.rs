@@ -3,7 +3,7 @@
 //! A controller is sampled at communication points `t_k`: it reads the plant's
 //! outputs at `t_k` and returns `F_k`, which the master holds on the cart until the
 //! next sample (at once under Gauss–Seidel coupling, one step later under Jacobi;
-//! SPEC §5). Every law here integrates with the trapezoidal rule over the actual
+//! the README's "How to couple them"). Every law here integrates with the trapezoidal rule over the actual
 //! interval between samples, so variable step sizes work.
 //!
 //! - [`TdeSmc`]: the proposed time-delay-estimation sliding-mode controller;

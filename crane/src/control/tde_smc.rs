@@ -1,5 +1,4 @@
-//! The proposed controller: time-delay estimation + sliding mode (paper §2.2, §3;
-//! SPEC §2).
+//! The proposed controller: time-delay estimation + sliding mode (paper §2.2, §3).
 //!
 //! With a constant `Λ > 0` and `M_act = M + m sin²θ`, the cart dynamics read
 //!
@@ -17,8 +16,8 @@
 //! that same interval (`F_applied`), which is right under Gauss–Seidel and Jacobi
 //! coupling alike; [`ForceSource::OwnOutput`] takes the controller's previous output,
 //! which is the same force only when the coupling has no delay — with one step of
-//! delay (Jacobi) the pair no longer matches and the loop diverges (SPEC §5; the
-//! tests show it). At the first sample there is no past: `Ñ = 0` (start at rest).
+//! delay (Jacobi) the pair no longer matches and the loop diverges (the
+//! tests show it; `docs/reproduction.md`, section I). At the first sample there is no past: `Ñ = 0` (start at rest).
 //!
 //! Behind a drive that lags (`F_a` follows the command with a time constant `τ`), the
 //! applied force in (8) closes a loop of unit gain: `F_k = F_applied,k + Λ (u_k − ẍ_k)`
@@ -46,7 +45,7 @@
 //!
 //! Lemma 1 (printed `1 Λ M a c t < 1`) reads `|1 − Λ/M_act| < 1`, i.e.
 //! `0 < Λ < 2 M_act`: the sampled estimation error obeys
-//! `ε_(k+1) ≈ (1 − Λ/M_act) ε_k`. (SPEC §2 writes the inverse, `Λ > M_act/2`; the scan in
+//! `ε_(k+1) ≈ (1 − Λ/M_act) ε_k`. (The paper's Lemma 1 reads as the inverse, `Λ > M_act/2`; the scan in
 //! `docs/reproduction.md`, section H, measures the boundary just below `2M`.) The
 //! controller does not know `M_act`, so it cannot refuse a `Λ` that violates it; the
 //! tests show that such a `Λ` makes the loop diverge.

@@ -1,5 +1,5 @@
 //! Baseline of Wu et al. [42]: an energy-shaping regulator on a partial feedback
-//! linearisation, with the *nominal* model (SPEC §4; reasoning in
+//! linearisation, with the *nominal* model (reasoning in
 //! `docs/baselines.md`).
 //!
 //! ```text
@@ -7,8 +7,8 @@
 //! ξ̇  = ẋ − λ sinθ − k_E θ̇ cosθ
 //! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ]
 //!      − [k_p (x − P_d − λ ∫₀ᵗ sinθ dτ) − k_E sinθ] + λ θ̇ cosθ            (reading L, default)
-//! u  = −k_d k_p ξ̇ − k_p ξ + λ θ̇ cosθ                                 (reading R, SPEC §4)
-//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ + λ θ̇ cosθ         (reading B, SPEC §4)
+//! u  = −k_d k_p ξ̇ − k_p ξ + λ θ̇ cosθ                                 (reading R)
+//! u  = −k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ + λ θ̇ cosθ         (reading B)
 //! F  = (M + m sin²θ) u − m sinθ (g cosθ + L θ̇²)
 //! ```
 //!
@@ -32,9 +32,9 @@ pub enum WuReading {
     /// Reading L: every lost sign a minus, brackets as printed (default).
     #[default]
     Literal,
-    /// Reading R of SPEC §4: `−k_d k_p ξ̇ − k_p ξ`.
+    /// Reading R (`docs/baselines.md`): `−k_d k_p ξ̇ − k_p ξ`.
     Product,
-    /// Reading B of SPEC §4: `−k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ`.
+    /// Reading B (`docs/baselines.md`): `−k_d [k_p (ẋ − λ sinθ) − k_E θ̇ cosθ] − k_p ξ`.
     Split,
 }
 
