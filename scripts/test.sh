@@ -26,7 +26,7 @@
 # --quick: the inner loop, under 3 minutes warm: cargo fmt --check, clippy, and the
 # unit and in-process tests of every crate (no packed FMU, no other platform, no
 # pytest); CI runs everything.
-# The tests crate's tools (crane-batch, run-fmu, hil-latency, the valgrind workloads) run
+# The tools (master/: crane-batch, run-fmu, hil-latency) and the valgrind workloads run
 # as `cargo test` built them, in the test profile (CRANE_TOOLS_PROFILE=dev,
 # scripts/tools-profile.sh): the same code without a release build of the fmi importer's
 # tree, which cost a cold run 1.5 min. The tests venv installs while the main job builds.

@@ -2,7 +2,7 @@
 steps) through every master of the project, measured side by side in one run:
 
 - core runner: `crane::runner::run`, no FMI (Rust, `bench-closed-loop core`);
-- native master over the two .fmu files (`crane_fmu_tests::closed_loop_with`, FMUs
+- native master over the two .fmu files (`master::closed_loop_with`, FMUs
   imported once; `bench-closed-loop native`), the same with the import (unpack,
   XML) in every run (`bench-closed-loop native-import`), and one point of the batch
   mode (`bench-closed-loop batch`: instantiate, set the point's values, run, free,

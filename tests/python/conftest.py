@@ -10,7 +10,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
-# The tests crate's tools (crane-batch): release, or the test profile's with
+# The tools (master/'s crane-batch): release, or the test profile's with
 # CRANE_TOOLS_PROFILE=dev (scripts/tools-profile.sh; scripts/test.sh sets it).
 TOOLS_PROFILE = os.environ.get("CRANE_TOOLS_PROFILE", "release")
 TOOLS_DIR = ROOT / "target" / {"release": "release", "dev": "debug"}[TOOLS_PROFILE]
