@@ -59,8 +59,8 @@ impl Tuned {
 }
 
 /// The tuner's set for each rig of [`TUNED_SPECS`]: `scripts/tune.sh
-/// studies/rigs/<spec>.toml` wrote `docs/deployment/tuned/<spec>.ssv` (with its report, `<spec>.md`), and these
-/// are its values (a test in `fmu-controller` keeps them equal).
+/// studies/rigs/<spec>.toml` wrote `docs/deployment/tuned/<spec>.ssv` (with its report,
+/// `<spec>.md`), and these are its values (a test in `fmu-controller` keeps them equal).
 pub const TUNED: [Tuned; 4] = [
     // slow-drive
     Tuned {
