@@ -34,23 +34,23 @@ medians closed_loop_20s
 medians floor_800k_sincos
 medians plant_step_1ms_10_substeps
 
-step "fmi2DoStep via FMI vs direct, get/set: cargo bench -p crane-fmu-tests --bench fmi_overhead"
-cargo bench --quiet -p crane-fmu-tests --bench fmi_overhead 2>&1 | results
+step "fmi2DoStep via FMI vs direct, get/set: cargo bench -p master --bench fmi_overhead"
+cargo bench --quiet -p master --bench fmi_overhead 2>&1 | results
 medians doStep
 medians exchange
 
-step "FMI 3.0 vs FMI 2.0 doStep, Model Exchange derivatives vs direct: cargo bench -p crane-fmu-tests --bench fmi3_overhead"
-cargo bench --quiet -p crane-fmu-tests --bench fmi3_overhead 2>&1 | results
+step "FMI 3.0 vs FMI 2.0 doStep, Model Exchange derivatives vs direct: cargo bench -p master --bench fmi3_overhead"
+cargo bench --quiet -p master --bench fmi3_overhead 2>&1 | results
 medians doStep_plant_fmi3 "FMI 2.0"
 medians doStep_controller_fmi3 "FMI 2.0"
 medians derivatives direct
 
-step "plant step vs the C floor: cargo bench -p crane-fmu-tests --bench c_floor"
-cargo bench --quiet -p crane-fmu-tests --bench c_floor 2>&1 | results
+step "plant step vs the C floor: cargo bench -p master --bench c_floor"
+cargo bench --quiet -p master --bench c_floor 2>&1 | results
 medians plant_step_1ms "C rk4 step (10 substeps)"
 
-step "portable (glibc 2.17, zig) against host-linked libraries: cargo bench -p crane-fmu-tests --bench link_flavour"
-cargo bench --quiet -p crane-fmu-tests --bench link_flavour
+step "portable (glibc 2.17, zig) against host-linked libraries: cargo bench -p master --bench link_flavour"
+cargo bench --quiet -p master --bench link_flavour
 
 step "one 20 s closed loop through every master: tests/python/bench_closed_loop.py"
 "$PY" tests/python/bench_closed_loop.py

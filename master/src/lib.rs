@@ -5,6 +5,9 @@
 //! the same two couplings as `crane::runner`.
 
 pub mod batch;
+pub mod c_floor;
+pub mod fmi3;
+pub mod model_exchange;
 pub mod standalone;
 
 use crane::plant::DisturbanceModel;

@@ -283,10 +283,10 @@ pub fn run(id: &str, kind: Kind, seed: u64, budget: u64) -> Tally {
             }
         }
         _ => {
-            let fmu = crate::fmi3::import3(id);
+            let fmu = master::fmi3::import3(id);
             let lib = fmu.binding(id).expect("load");
             let plant = id == "fmu_plant";
-            let vr = |n| crate::fmi3::vr3(&fmu, n);
+            let vr = |n| master::fmi3::vr3(&fmu, n);
             Target {
                 kind,
                 token: CString::new(fmu.model_description().instantiation_token.clone()).unwrap(),

@@ -3,8 +3,8 @@
 //! interface, FMI 3.0 and FMI 2.0, under an importer's own integrator.
 
 use crane::runner::Coupling;
-use crane_fmu_tests::fmi3::{closed_loop3, plant_me3};
-use crane_fmu_tests::model_exchange::{Scheme, integrate, plant_me2};
+use master::fmi3::{closed_loop3, plant_me3};
+use master::model_exchange::{Scheme, integrate, plant_me2};
 use master::{Run, closed_loop};
 use studies::paper::{Case, Method};
 

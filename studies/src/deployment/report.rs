@@ -228,7 +228,7 @@ fn targets(out: &mut String, points: &[Point]) {
     );
     let _ = writeln!(
         out,
-        "The controller's cost with these options: `cargo bench -p crane-fmu-tests --bench \
+        "The controller's cost with these options: `cargo bench -p master --bench \
          fmi_overhead` (group `doStep`, \"controller deployable via FMI\"), and 0 allocations \
          per step (`fmu-controller/tests/no_alloc.rs`); `docs/performance.md` records the run.\n"
     );

@@ -11,7 +11,7 @@
 //! times `CALLS` consecutive steps of every build in turn, and the table gives the
 //! median over the rounds of each build's time per step and of the per-round ratio.
 //!
-//! `scripts/package.sh && scripts/package.sh --native && cargo bench -p crane-fmu-tests --bench link_flavour`
+//! `scripts/package.sh && scripts/package.sh --native && cargo bench -p master --bench link_flavour`
 
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use master::{fmu_dir, import_from, vr};

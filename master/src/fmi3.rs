@@ -2,22 +2,22 @@
 //! closed loop by Gauss–Seidel exactly as [`crate::closed_loop`] runs the FMI 2.0 ones,
 //! and the plant for Model Exchange (integrated by [`crate::model_exchange`]).
 
+use crate::{COUPLING, Run, Sample, check, law_and_epsilon};
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::instance::{InstanceCS, InstanceME};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
 use fmi::traits::FmiImport;
-use master::{COUPLING, Run, Sample, check, law_and_epsilon};
 use studies::paper::{Case, Method};
 
 /// Opens `target/fmu/fmi3/<id>.fmu`; panics with the fix when it is missing or stale.
 pub fn import3(id: &str) -> Fmi3Import {
-    let path = master::fmu_dir().join(format!("fmi3/{id}.fmu"));
+    let path = crate::fmu_dir().join(format!("fmi3/{id}.fmu"));
     assert!(
         path.exists(),
         "{} is missing: run scripts/package.sh first",
         path.display()
     );
-    master::assert_current(&path, id);
+    crate::assert_current(&path, id);
     fmi::import::from_path(&path)
         .unwrap_or_else(|e| panic!("cannot import {}: {e}", path.display()))
 }
@@ -34,7 +34,7 @@ pub fn vr3(fmu: &Fmi3Import, name: &str) -> u32 {
 /// Sets the plant parameters of `case` (`m`, `L`, `disturbance`) in `plant`.
 pub fn set_case<I: GetSet>(fmu: &Fmi3Import, plant: &mut I, case: Case) -> Result<(), String> {
     let c = case.plant();
-    let disturbance = master::disturbance_code(case);
+    let disturbance = crate::disturbance_code(case);
     check(
         "plant parameters",
         plant.set_float64(

@@ -9,13 +9,13 @@
 //!   states, as an integrator does before each evaluation) against
 //!   `crane::plant::PlantConfig::derivative` called directly (`direct`; target: ≤ 1.2 ×).
 //!
-//! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi3_overhead`
+//! `scripts/package.sh && cargo bench -p master --bench fmi3_overhead`
 
 use crane::plant::{PlantConfig, State};
-use crane_fmu_tests::fmi3::{import3, set_case, vr3};
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation as _, Common as _, ModelExchange as _};
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _, ModelExchange as _};
+use master::fmi3::{import3, set_case, vr3};
 use master::{import, vr};
 use std::hint::black_box;
 use studies::paper::Case;

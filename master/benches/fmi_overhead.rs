@@ -5,7 +5,7 @@
 //! `exchange`: the four `fmi2GetReal`/`fmi2SetReal` calls of one Gauss–Seidel step of
 //! the native master (plant outputs, controller inputs, controller `F`, plant `F`).
 //!
-//! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench fmi_overhead`
+//! `scripts/package.sh && cargo bench -p master --bench fmi_overhead`
 
 use crane::control::{Controller, Measurement};
 use crane::plant::Plant;

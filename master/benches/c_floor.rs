@@ -3,12 +3,12 @@
 //! -O2 (the compute floor), `fmi2DoStep` of the packaged plant FMU through its C ABI
 //! (loaded with the `fmi` importer), and `crane::plant::Plant::step` called directly.
 //!
-//! `scripts/package.sh && cargo bench -p crane-fmu-tests --bench c_floor`
+//! `scripts/package.sh && cargo bench -p master --bench c_floor`
 
 use crane::plant::Plant;
-use crane_fmu_tests::c_floor::CPlant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi::fmi2::instance::{CoSimulation, Common};
+use master::c_floor::CPlant;
 use master::{import, vr};
 use std::hint::black_box;
 use studies::paper::Case;

@@ -3,8 +3,8 @@
 //! RK4 written as the Co-Simulation plant's integrator is, or forward Euler, with the
 //! force held over each communication step.
 
+use crate::check;
 use fmi::fmi2::instance::{Common, InstanceME, ModelExchange};
-use master::check;
 use studies::paper::Case;
 
 /// What the integrator asks of a Model Exchange instance of the plant.
@@ -71,14 +71,14 @@ pub fn integrate(
 /// The FMI 2.0 plant for Model Exchange, load case `case` set, initialised and in
 /// Continuous-Time Mode, with the value reference of `F`.
 pub fn plant_me2(case: Case) -> Result<(InstanceME, u32), String> {
-    let fmu = master::import("fmu_plant");
-    let vr = |n| master::vr(&fmu, n);
+    let fmu = crate::import("fmu_plant");
+    let vr = |n| crate::vr(&fmu, n);
     let mut me = check(
         "instantiate ME",
         fmu.instantiate_me("plant-me2", false, true),
     )?;
     let c = case.plant();
-    let disturbance = master::disturbance_code(case);
+    let disturbance = crate::disturbance_code(case);
     check(
         "plant parameters",
         me.set_real(
