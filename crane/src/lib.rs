@@ -7,6 +7,7 @@
 //! uses this one.
 //!
 //! - [`plant`]: the exact nonlinear crane, disturbances, RK4 integrator;
+//! - [`jacobian`]: the exact Jacobian of its right-hand side (states and inputs);
 //! - [`rig`]: a real rig's position sensors (resolution, noise) and drive (lag, limits),
 //!   and the shipped rig ([`rig::presets`]);
 //! - [`trajectory`]: the anti-sway reference trajectory (eq. 23);
@@ -19,6 +20,7 @@
 
 pub mod control;
 mod error;
+pub mod jacobian;
 pub mod metrics;
 pub mod persist;
 pub mod plant;
