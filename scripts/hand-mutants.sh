@@ -65,9 +65,14 @@ crane_lib="cargo test -q -p crane --lib -- ${no_snapshots[*]}"
 plant=crane/src/plant.rs
 mutant $plant "+ 0.5 * l * s.omega * cos);" "- 0.5 * l * s.omega * cos);" -- "$crane_lib"
 mutant $plant "+ 0.5 * l * s.omega * cos);" "+ 0.45 * l * s.omega * cos);" -- "$crane_lib"
-mutant $plant "-(5.5 * s.v" "-(5.0 * s.v" -- "$crane_lib"
-mutant $plant "+ 5.0 * libm::tanh(50.0 * s.v)" "- 5.0 * libm::tanh(50.0 * s.v)" -- "$crane_lib"
-mutant $plant "+ 2.0 * s.v * s.v.abs()" "+ 2.0 * s.v * s.v" -- "$crane_lib"
+# (Each anchored at the model's `let d1`: a test of the module writes the same terms.)
+mutant $plant "let d1 = -(5.5 * s.v" "let d1 = -(5.0 * s.v" -- "$crane_lib"
+mutant $plant "let d1 = -(5.5 * s.v
+                    + 5.0 * libm::tanh(50.0 * s.v)" "let d1 = -(5.5 * s.v
+                    - 5.0 * libm::tanh(50.0 * s.v)" -- "$crane_lib"
+mutant $plant "                    + 5.0 * libm::tanh(50.0 * s.v)
+                    + 2.0 * s.v * s.v.abs()" "                    + 5.0 * libm::tanh(50.0 * s.v)
+                    + 2.0 * s.v * s.v" -- "$crane_lib"
 mutant $plant "-0.5 * l * (s.v * cos + l * s.omega)" "-0.5 * l * (s.v * cos - l * s.omega)" -- "$crane_lib"
 mutant $plant "-0.5 * l * (s.v * cos + l * s.omega)" "-0.5 * l * (s.v + l * s.omega)" -- "$crane_lib"
 # Lei's swing rate without its cos.
