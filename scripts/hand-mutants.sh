@@ -84,8 +84,8 @@ mutant crane/src/control/tde_smc.rs "ForceSource::Applied => y.f_applied," \
 mutant crane/src/control/sampling.rs "self.value + 0.5 * dt * (self.last + y)" "self.value + dt * y" \
   -- "$crane_lib"
 # An entry of the standard's state table.
-mutant fmi-export/src/instance.rs "Call::GetStatus => matches!(state, StepComplete | Terminated)," \
-  "Call::GetStatus => matches!(state, StepComplete)," -- "cargo test -q -p fmi-export"
+mutant fmi-export/src/instance.rs "Call::GetStatus => cs && standard == Fmi2 && matches!(state, StepComplete | Terminated)," \
+  "Call::GetStatus => cs && standard == Fmi2 && matches!(state, StepComplete)," -- "cargo test -q -p fmi-export"
 # The stop time dropped when a state is deserialized: the FMU-state tests in-process, then
 # the packed FMUs under the fuzzer.
 mutant fmi-export/src/state.rs "stop_time: (stop_defined == 1.0).then_some(stop)," "stop_time: None," \
