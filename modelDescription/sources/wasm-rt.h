@@ -7,7 +7,8 @@
  *   - memory: a module instance's linear memory is one block from the C library's
  *     calloc, grown by realloc when the module executes memory.grow (up to
  *     CRANE_RT_MAX_PAGES pages of 64 KiB); no signal, no mmap, no guard page: every
- *     load and store is bounds-checked in the generated code (MEMCHECK);
+ *     load and store is bounds-checked in the generated code (MEMCHECK, or one check
+ *     for a straight run of accesses from one address: the packer's bounds.rs);
  *   - traps (an out-of-bounds access, unreachable, a division by zero, a Rust panic):
  *     longjmp (ISO C setjmp.h) to the FMI shim's call that entered the module, which
  *     returns an error; the trapped instance is never entered again;
