@@ -544,12 +544,113 @@ mod tests {
             "  w2c_p0++;\n",
             "  w2c_i0 = w2c_i1; w2c_p0 = w2c_i2;\n",
             "  w2c_f2(instance, w2c_i0);\n",
+            "  w2c_i0 = w2c_f2(instance);\n",
             "  FUNC_EPILOGUE;\n",
+            // What writes w2c_p0 unseen, or a statement the pass does not know.
+            "  w2c_i0 = w2c_i1; w2c_p0++;\n",
+            "  w2c_i0 = w2c_p0++;\n",
+            "  w2c_i0 = w2c_p0--;\n",
+            "  w2c_i0 = w2c_p0 = w2c_i1;\n",
+            "  i64_store(&instance->w2c_memory, (u64)(w2c_i0), w2c_p0 = w2c_i1);\n",
+            "  w2c_i0 < w2c_i1;\n",
+            "  instance->w2c_T0 = w2c_i1;\n",
+            "  x = w2c_i1;\n",
+            "  w2c_j1 = i64_load(&instance->w2c_memory, (u64)(w2c_i0)) + i64_load(&instance->w2c_memory, (u64)(w2c_i1));\n",
         ] {
             let out = body(&format!("{load}{between}{load}"));
-            assert_eq!(out.matches("i64_load_m(").count(), 2, "{between}: {out}");
-            assert!(!out.contains("TRAP(OOB)"), "{between}: {out}");
+            assert_eq!(
+                out.matches("i64_load_m(crane_mem, crane_size, (u64)(w2c_p0) + 16u)")
+                    .count(),
+                2,
+                "{between}: {out}"
+            );
+            assert!(
+                !out.contains("_nc(") && !out.contains("TRAP(OOB)"),
+                "{between}: {out}"
+            );
         }
+    }
+
+    #[test]
+    fn what_the_pass_cannot_read_is_no_value_it_merges() {
+        // A compound assignment is no copy; a base that is no local of wasm2c's, or an
+        // address of another form, keeps its check.
+        for (first, between, second) in [
+            (
+                "(u64)(w2c_i1) + 16u",
+                "  w2c_p0 += w2c_i1;\n",
+                "(u64)(w2c_p0) + 16u",
+            ),
+            ("(u64)(crane_x)", "", "(u64)(crane_x) + 8u"),
+            ("(u64)(w2c_p0) * 2u", "", "(u64)(w2c_p0) * 2u"),
+            ("(u64)(w2c_p0 + 1)", "", "(u64)(w2c_p0 + 1)"),
+        ] {
+            let load = |addr| format!("  w2c_j1 = i64_load(&instance->w2c_memory, {addr});\n");
+            let out = body(&format!("{}{between}{}", load(first), load(second)));
+            assert!(!out.contains("_nc("), "{first} … {second}: {out}");
+        }
+        // A global's assignment and a store are statements of a run.
+        let load = "  w2c_j1 = i64_load(&instance->w2c_memory, (u64)(w2c_p0) + 16u);\n";
+        let out = body(&format!(
+            "{load}  instance->w2c_g0 = w2c_i1;\n  i64_store(&instance->w2c_memory, (u64)(w2c_p0), w2c_j1);\n{load}"
+        ));
+        assert_eq!(out.matches("_nc(crane_mem").count(), 3, "{out}");
+    }
+
+    #[test]
+    fn the_readers_of_names_and_assignments() {
+        for (s, is) in [
+            ("a = b", true),
+            ("=b", true),
+            ("a += b", true),
+            ("a == b", false),
+            ("a != b", false),
+            ("a <= b", false),
+            ("a >= b", false),
+            ("a ? b : c", false),
+        ] {
+            assert_eq!(has_assignment(s), is, "{s}");
+        }
+        for (s, is) in [
+            ("w2c_i0", true),
+            ("_x1", true),
+            ("", false),
+            ("1a", false),
+            ("a-b", false),
+        ] {
+            assert_eq!(is_ident(s), is, "{s}");
+        }
+        assert_eq!(called("x = f(g(1)) + (u64)(y) + w2c_f1"), ["f", "g"]);
+        assert_eq!(called("h(x, w2c_f12("), ["h", "w2c_f12"]);
+        let known = helpers(PRELUDE).unwrap();
+        assert!(
+            accesses("&instance->w2c_memory, x", &known)
+                .unwrap()
+                .is_empty()
+        );
+        let a = accesses(
+            "  f(&instance->w2c_memory, &instance->w2c_memory, 1);",
+            &known,
+        )
+        .unwrap();
+        assert!(a.is_empty());
+        let both = "DEFINE_LOAD(i64_load, u64, u64, u64)\nDEFINE_STORE(i64_store, u64, u64)\n";
+        assert_eq!(helpers(both).unwrap().len(), 2);
+        for bad in [
+            "DEFINE_LOAD(i32_load, u32, u32)",
+            "DEFINE_LOAD(i32 load, u32, u32, u32)",
+            "DEFINE_STORE(i32_store, u32, u32, u32)",
+        ] {
+            assert!(helpers(&format!("{bad}\n{both}")).is_err(), "{bad}");
+        }
+        assert!(
+            helpers("DEFINE_LOAD(i32_load, u32, u32, u32)\n").is_err(),
+            "no store"
+        );
+        assert!(
+            helpers("DEFINE_STORE(i32_store, u32, u32)\n").is_err(),
+            "no load"
+        );
     }
 
     #[test]
@@ -580,6 +681,21 @@ mod tests {
              w2c_j1 = i64_load(&instance->w2c_memory, (u64)(w2c_p0));\n  if (w2c_f2(instance)) {{goto w2c_B1;}}\n}}\n"
         );
         assert!(rewrite(&c).unwrap_err().contains("may not fall through"));
+        for line in [
+            "  w2c_f2(instance); w2c_B1:;",
+            "  w2c_f2(instance);}",
+            "  w2c_f2(instance); goto w2c_B1;",
+            "  while (w2c_f2(instance)) w2c_i0 = 1;",
+        ] {
+            let c = format!(
+                "{PRELUDE}static void w2c_f1(Z_m_instance_t* instance, u32 w2c_p0) {{\n  \
+                 w2c_j1 = i64_load(&instance->w2c_memory, (u64)(w2c_p0));\n{line}\n}}\n"
+            );
+            assert!(
+                rewrite(&c).unwrap_err().contains("may not fall through"),
+                "{line}"
+            );
+        }
     }
 
     #[test]
@@ -594,6 +710,10 @@ mod tests {
             out.contains("    u32 w2c_p1);\nstatic void w2c_f1("),
             "{out}"
         );
+        // An indented line is no function's head.
+        let indented =
+            format!("{PRELUDE} static void w2c_f1(Z_m_instance_t* instance) {{\n{load}{load}}}\n");
+        assert!(!rewrite(&indented).unwrap().contains("crane_mem"));
         assert!(out.contains("    u32 w2c_p1) {\n  u8* crane_mem"), "{out}");
         assert_eq!(out.matches("i64_load_nc(crane_mem").count(), 2, "{out}");
         let early = format!("static void w2c_f1(Z_m_instance_t* instance) {{\n{load}}}\n{PRELUDE}");
