@@ -187,7 +187,7 @@ for id in fmu_plant fmu_controller fmu_panic; do
     "${sanitize[@]}" --into-fmu "$san/fmu/fmi3/$id.fmu" &
 done
 wait_all
-suites=(conformance fuzz fuzz3 panic)
+suites=(conformance fuzz panic)
 # --workspace: the features cargo test built with (a -p selection rebuilds the tree).
 built=$(cargo test --workspace "${suites[@]/#/--test=}" --no-run 2>&1)
 echo "$built" >&2

@@ -3,15 +3,14 @@
 # the C functions as a host calls them:
 #   - tests/src/bin/leak-cycles.rs: 1000 instantiate → run → free cycles and 1000
 #     FMU-state get/free cycles per FMU;
-#   - tests/src/bin/fuzz-calls.rs: 20,000 random calls of the fuzzer (hostile arguments,
-#     freed and foreign FMU states, double frees);
-#   - tests/src/bin/fuzz3-calls.rs: 2,000 random calls on each of FMI 3.0 Co-Simulation
-#     (both FMUs), FMI 3.0 and FMI 2.0 Model Exchange (the plant), instances made and
-#     freed among them.
+#   - tests/src/bin/fuzz-calls.rs: 20,000 random calls of the fuzzer on FMI 2.0
+#     Co-Simulation (hostile arguments, freed and foreign FMU states, double frees), then
+#     2,000 on each of FMI 3.0 Co-Simulation (each FMU), FMI 3.0 and FMI 2.0 Model
+#     Exchange (the plant), instances made and freed among them.
 # Each must end with 0 bytes definitely or indirectly lost and 0 errors (invalid reads
 # and writes included). Installs valgrind (Debian) if missing. Needs target/fmu/*.fmu
 # (scripts/package.sh).
-# Usage: scripts/valgrind.sh [cycles] [fuzz calls] [fuzz3 calls per interface]
+# Usage: scripts/valgrind.sh [cycles] [fuzz calls] [calls per other interface]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cycles=${1:-1000}
@@ -20,7 +19,7 @@ calls=${2:-20000}
 source scripts/lib.sh
 need valgrind:valgrind
 . scripts/tools-profile.sh
-build_tools leak-cycles fuzz-calls fuzz3-calls
+build_tools leak-cycles fuzz-calls
 
 memcheck() {
   local name=$1; shift
@@ -40,6 +39,5 @@ memcheck() {
 }
 
 memcheck leak-cycles "$tools_dir"/leak-cycles "$cycles"
-memcheck fuzz "$tools_dir"/fuzz-calls "$calls"
-memcheck fuzz3 "$tools_dir"/fuzz3-calls "${3:-2000}"
+CRANE_FUZZ3_CALLS=${3:-2000} memcheck fuzz "$tools_dir"/fuzz-calls "$calls"
 echo "valgrind: clean"

@@ -556,7 +556,7 @@ pub unsafe fn get<M: Model, T>(
 /// `n_values`.
 pub unsafe fn set<M: Model, T: Copy>(
     c: *mut c_void,
-    name: &str,
+    (call, name): (Call, &str),
     vr: *const u32,
     nvr: usize,
     values: *const T,
@@ -565,7 +565,7 @@ pub unsafe fn set<M: Model, T: Copy>(
 ) -> Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<M>(c, Call::Set, name, |comp| {
+        guard::<M>(c, call, name, |comp| {
             scalars(nvr, n_values)?;
             let vr = slice(vr, nvr, "vr")?;
             let values = slice(values, nvr, "value")?;

@@ -416,7 +416,9 @@ macro_rules! export_fmi2 {
                 n: usize,
                 value: *const Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { ffi::set::<M, _>(c, "fmi2SetReal", vr, n, value, n, Value::Real) }
+                unsafe {
+                    ffi::set::<M, _>(c, (Call::Set, "fmi2SetReal"), vr, n, value, n, Value::Real)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -425,7 +427,17 @@ macro_rules! export_fmi2 {
                 n: usize,
                 value: *const Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { ffi::set::<M, _>(c, "fmi2SetInteger", vr, n, value, n, Value::Integer) }
+                unsafe {
+                    ffi::set::<M, _>(
+                        c,
+                        (Call::SetDiscrete, "fmi2SetInteger"),
+                        vr,
+                        n,
+                        value,
+                        n,
+                        Value::Integer,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -435,7 +447,17 @@ macro_rules! export_fmi2 {
                 value: *const Fmi2Boolean,
             ) -> Fmi2Status {
                 let wrap = |b: Fmi2Boolean| Value::Boolean(b != 0);
-                unsafe { ffi::set::<M, _>(c, "fmi2SetBoolean", vr, n, value, n, wrap) }
+                unsafe {
+                    ffi::set::<M, _>(
+                        c,
+                        (Call::SetDiscrete, "fmi2SetBoolean"),
+                        vr,
+                        n,
+                        value,
+                        n,
+                        wrap,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
@@ -444,7 +466,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 _value: *const Fmi2String,
             ) -> Fmi2Status {
-                unsafe { ffi::no_values::<M>(c, Call::Set, "fmi2SetString", vr, n) }
+                unsafe { ffi::no_values::<M>(c, Call::SetDiscrete, "fmi2SetString", vr, n) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(
@@ -895,7 +917,7 @@ mod tests {
             unsafe {
                 let status = ffi::set::<TestModel, f64>(
                     c,
-                    "fmi2SetReal",
+                    (Call::Set, "fmi2SetReal"),
                     vr.as_ptr(),
                     n,
                     std::ptr::null(),
@@ -932,8 +954,15 @@ mod tests {
                 FMI2_OK
             );
             let u = [2u32];
-            let status =
-                ffi::set::<TestModel, f64>(c, "fmi2SetReal", u.as_ptr(), 1, &42.0, 1, Value::Real);
+            let status = ffi::set::<TestModel, f64>(
+                c,
+                (Call::Set, "fmi2SetReal"),
+                u.as_ptr(),
+                1,
+                &42.0,
+                1,
+                Value::Real,
+            );
             assert_eq!(status, FMI2_OK);
             assert_eq!(
                 ffi::do_step::<TestModel>(c, "fmi2DoStep", 0.0, 1e-3, Ok(()), |_| ()),

@@ -502,7 +502,17 @@ macro_rules! export_fmi3 {
                 values: *const Fmi3Float64,
                 n: usize,
             ) -> Fmi3Status {
-                unsafe { ffi::set::<M, _>(c, "fmi3SetFloat64", vr, nvr, values, n, Value::Real) }
+                unsafe {
+                    ffi::set::<M, _>(
+                        c,
+                        (Call::Set, "fmi3SetFloat64"),
+                        vr,
+                        nvr,
+                        values,
+                        n,
+                        Value::Real,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetInt32(
@@ -512,7 +522,17 @@ macro_rules! export_fmi3 {
                 values: *const Fmi3Int32,
                 n: usize,
             ) -> Fmi3Status {
-                unsafe { ffi::set::<M, _>(c, "fmi3SetInt32", vr, nvr, values, n, Value::Integer) }
+                unsafe {
+                    ffi::set::<M, _>(
+                        c,
+                        (Call::Set, "fmi3SetInt32"),
+                        vr,
+                        nvr,
+                        values,
+                        n,
+                        Value::Integer,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetBoolean(
@@ -523,7 +543,9 @@ macro_rules! export_fmi3 {
                 n: usize,
             ) -> Fmi3Status {
                 let wrap = |b: u8| Value::Boolean(b != 0);
-                unsafe { ffi::set::<M, _>(c, "fmi3SetBoolean", vr, nvr, values, n, wrap) }
+                unsafe {
+                    ffi::set::<M, _>(c, (Call::Set, "fmi3SetBoolean"), vr, nvr, values, n, wrap)
+                }
             }
             $crate::fmi3_without_values! { Get:
                 fmi3GetFloat32(v: *mut f32, nv: usize);

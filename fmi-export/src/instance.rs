@@ -81,6 +81,10 @@ pub enum Call {
     Get,
     /// `…Set{type}` (the per-variable rules are checked on top).
     Set,
+    /// `fmi2SetInteger`, `fmi2SetBoolean`, `fmi2SetString`: as [`Call::Set`], but FMI
+    /// 2.0's Model Exchange table (§3.2.3) has no Continuous-Time Mode for them, not even
+    /// for no value reference (FMI 3.0's one row for every type keeps [`Call::Set`]).
+    SetDiscrete,
     /// `…GetFMUstate`, `…SetFMUstate`, `…FreeFMUstate`, and the serialisation calls:
     /// allowed in every state.
     FmuState,
@@ -151,6 +155,7 @@ impl Call {
             Call::Terminate => running,
             Call::Get | Call::Unsupported => readable,
             Call::Set => !matches!(state, Terminated | Error),
+            Call::SetDiscrete => !matches!(state, Terminated | Error | ContinuousTimeMode),
             Call::GetDirectionalDerivative => state != Instantiated,
             Call::SetRealInputDerivatives => {
                 cs && standard == Fmi2
@@ -635,7 +640,7 @@ mod tests {
     /// The standard's table (FMI 2.0.5, section 4.2.4) restricted to the states this FMU
     /// enters, in the order instantiated, initialization mode, step complete,
     /// terminated, error ("x" and the numbered conditions count as allowed).
-    const TABLE: [(Call, [bool; 5]); 17] = [
+    const TABLE: [(Call, [bool; 5]); 18] = [
         (Call::SetDebugLogging, [true, true, true, true, true]),
         (Call::FreeInstance, [true, true, true, true, true]),
         (Call::SetupExperiment, [true, false, false, false, false]),
@@ -651,6 +656,7 @@ mod tests {
         (Call::Reset, [true, true, true, true, true]),
         (Call::Get, [false, true, true, true, true]),
         (Call::Set, [true, true, true, false, false]),
+        (Call::SetDiscrete, [true, true, true, false, false]),
         (Call::FmuState, [true, true, true, true, true]),
         (
             Call::GetDirectionalDerivative,
@@ -705,7 +711,7 @@ mod tests {
     ];
 
     /// FMI 2.0.5 §3.2.3, transcribed from the table.
-    const FMI2_ME: [(Call, [bool; 6]); 22] = [
+    const FMI2_ME: [(Call, [bool; 6]); 23] = [
         (Call::SetDebugLogging, [true, true, true, true, true, true]),
         (Call::FreeInstance, [true, true, true, true, true, true]),
         (
@@ -724,6 +730,7 @@ mod tests {
         (Call::Reset, [true, true, true, true, true, true]),
         (Call::Get, [false, true, true, true, true, true]),
         (Call::Set, [true, true, true, true, false, false]),
+        (Call::SetDiscrete, [true, true, true, false, false, false]),
         (Call::FmuState, [true, true, true, true, true, true]),
         (
             Call::GetDirectionalDerivative,
@@ -858,7 +865,7 @@ mod tests {
         println!(
             "{pairs} (function, state) pairs of FMI 2.0 ME, FMI 3.0 ME and FMI 3.0 CS checked"
         );
-        assert_eq!(pairs, 22 * 6 + 20 * 5 + 14 * 4);
+        assert_eq!(pairs, 23 * 6 + 20 * 5 + 14 * 4);
         // FMI 3.0: an error leads to Terminated, FMI 2.0 to error.
         let mut i = Instance::<TestModel>::new(Fmi3, CoSimulation);
         i.fail();

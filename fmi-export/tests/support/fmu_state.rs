@@ -85,12 +85,18 @@ impl<M: Model> Instance<M> {
         // SAFETY (each arm): a live instance, one value.
         let status = unsafe {
             match setting {
-                Setting::Real(n, x) => {
-                    ffi::set::<M, f64>(self.c, "fmi2SetReal", &vr::<M>(n), 1, &x, 1, Value::Real)
-                }
+                Setting::Real(n, x) => ffi::set::<M, f64>(
+                    self.c,
+                    (Call::Set, "fmi2SetReal"),
+                    &vr::<M>(n),
+                    1,
+                    &x,
+                    1,
+                    Value::Real,
+                ),
                 Setting::Integer(n, i) => ffi::set::<M, i32>(
                     self.c,
-                    "fmi2SetInteger",
+                    (Call::SetDiscrete, "fmi2SetInteger"),
                     &vr::<M>(n),
                     1,
                     &i,
@@ -99,7 +105,7 @@ impl<M: Model> Instance<M> {
                 ),
                 Setting::Boolean(n, b) => ffi::set::<M, i32>(
                     self.c,
-                    "fmi2SetBoolean",
+                    (Call::SetDiscrete, "fmi2SetBoolean"),
                     &vr::<M>(n),
                     1,
                     &i32::from(b),

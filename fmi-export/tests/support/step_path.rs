@@ -116,12 +116,24 @@ unsafe fn initialised<M: Model>(
         for (name, value) in parameters {
             let vr = [vr::<M>(name)];
             let status = match *value {
-                Value::Real(x) => {
-                    ffi::set::<M, f64>(c, "fmi2SetReal", vr.as_ptr(), 1, &x, 1, Value::Real)
-                }
-                Value::Integer(i) => {
-                    ffi::set::<M, i32>(c, "fmi2SetInteger", vr.as_ptr(), 1, &i, 1, Value::Integer)
-                }
+                Value::Real(x) => ffi::set::<M, f64>(
+                    c,
+                    (Call::Set, "fmi2SetReal"),
+                    vr.as_ptr(),
+                    1,
+                    &x,
+                    1,
+                    Value::Real,
+                ),
+                Value::Integer(i) => ffi::set::<M, i32>(
+                    c,
+                    (Call::SetDiscrete, "fmi2SetInteger"),
+                    vr.as_ptr(),
+                    1,
+                    &i,
+                    1,
+                    Value::Integer,
+                ),
                 Value::Boolean(_) => panic!("{name}: a Boolean parameter is not supported here"),
             };
             assert_eq!(status, FMI2_OK, "{name} = {value:?}");
@@ -168,7 +180,7 @@ pub fn allocations<M: Model, const I: usize, const O: usize>(
             let u = drive(k, &y);
             let status = ffi::set::<M, f64>(
                 c,
-                "fmi2SetReal",
+                (Call::Set, "fmi2SetReal"),
                 inputs.as_ptr(),
                 I,
                 u.as_ptr(),
