@@ -30,6 +30,10 @@ echo "toolchain: $(/usr/bin/rustc --version) (Debian rustc-web), wasm2c $(wasm2c
 start=$SECONDS
 target=wasm32-unknown-unknown
 export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$CROSS
+# The module's panic locations name the files they are in: the registry's crates under
+# the builder's CARGO_HOME (std's dlmalloc) would put that path into the shipped C.
+cargo_home=$(cd "${CARGO_HOME:-$HOME/.cargo}" && pwd -P)
+export RUSTFLAGS="--remap-path-prefix=$cargo_home=/cargo --remap-path-prefix=$PWD=/crane-fmu"
 # The workspace's crates always from this checkout (scripts/build-cross.sh says why).
 cargo clean --quiet --target "$target" --profile wasm \
   -p crane -p fmi-export -p fmu-plant -p fmu-controller -p fmu-panic
@@ -41,12 +45,19 @@ for id in fmu_plant fmu_controller fmu_panic; do
   wasm=$CROSS/$target/wasm/$id.wasm
   [ -f "$wasm" ] || { echo "build-sources: $wasm was not built" >&2; exit 1; }
   # The module's names, not the Rust symbols: smaller C, and no path in it.
+  # Nothing of this machine's paths in what ships (checked: the remaps above).
+  for path in "$cargo_home" "$PWD" "$HOME"; do
+    if [ "${#path}" -gt 1 ] && grep -qaF "$path" "$wasm"; then
+      echo "build-sources: $wasm names $path: the sources would depend on this machine" >&2
+      exit 1
+    fi
+  done
   wasm2c --no-debug-names --module-name="$id" -o "$OUT/$id.c" "$wasm"
 done
 echo "built the source modules in $((SECONDS - start)) s: $OUT/<id>.c" >&2
 
 start=$SECONDS
-unset RUSTC RUSTC_BOOTSTRAP CARGO_TARGET_DIR
+unset RUSTC RUSTC_BOOTSTRAP CARGO_TARGET_DIR RUSTFLAGS
 PY=$(scripts/python-env.sh main)
 arm=target/sources/aarch32-linux
 rm -rf "$arm"
