@@ -861,6 +861,47 @@ pub unsafe fn set_continuous_states<M: Model>(
     }
 }
 
+/// The arrays of a directional or adjoint derivative call, as the host passed them:
+/// each pointer with its length.
+#[derive(Debug)]
+pub struct Derivative {
+    /// The unknowns' value references.
+    pub unknowns: (*const u32, usize),
+    /// The knowns' value references.
+    pub knowns: (*const u32, usize),
+    /// The seed.
+    pub seed: (*const f64, usize),
+    /// Where the sensitivity goes.
+    pub sensitivity: (*mut f64, usize),
+}
+
+/// `…GetDirectionalDerivative`, and with `adjoint` FMI 3.0's `fmi3GetAdjointDerivative`
+/// ([`crate::instance::Instance::directional_derivative`]).
+///
+/// # Safety
+/// `c` is null or a live instance of model `M`; each pointer of `d` holds its length's
+/// elements (the sensitivity writable).
+pub unsafe fn directional_derivative<M: Model>(
+    c: *mut c_void,
+    name: &str,
+    d: Derivative,
+    adjoint: bool,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        guard::<M>(c, Call::GetDirectionalDerivative, name, |comp| {
+            comp.instance.directional_derivatives_provided()?;
+            let unknowns = slice(d.unknowns.0, d.unknowns.1, "the unknowns")?;
+            let knowns = slice(d.knowns.0, d.knowns.1, "the knowns")?;
+            let seed = slice(d.seed.0, d.seed.1, "the seed")?;
+            let sensitivity = slice_mut(d.sensitivity.0, d.sensitivity.1, "the sensitivity")?;
+            comp.instance
+                .directional_derivative(unknowns, knowns, seed, sensitivity, adjoint)
+                .map(|()| OK)
+        })
+    }
+}
+
 /// The vectors of Model Exchange an importer reads: states, derivatives, nominals,
 /// event indicators (`call` says which).
 ///

@@ -530,19 +530,22 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
-                _unknown: *const Fmi2ValueReference,
-                _n_unknown: usize,
-                _known: *const Fmi2ValueReference,
-                _n_known: usize,
-                _dv_known: *const Fmi2Real,
-                _dv_unknown: *mut Fmi2Real,
+                unknown: *const Fmi2ValueReference,
+                n_unknown: usize,
+                known: *const Fmi2ValueReference,
+                n_known: usize,
+                dv_known: *const Fmi2Real,
+                dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
+                // FMI 2.0: the seed has one value per known, the result one per unknown.
+                let d = ffi::Derivative {
+                    unknowns: (unknown, n_unknown),
+                    knowns: (known, n_known),
+                    seed: (dv_known, n_known),
+                    sensitivity: (dv_unknown, n_unknown),
+                };
                 unsafe {
-                    ffi::unsupported::<M>(
-                        c,
-                        Call::GetDirectionalDerivative,
-                        "fmi2GetDirectionalDerivative",
-                    )
+                    ffi::directional_derivative::<M>(c, "fmi2GetDirectionalDerivative", d, false)
                 }
             }
             #[unsafe(no_mangle)]
@@ -903,6 +906,72 @@ mod tests {
             assert!(lines("log-e").is_empty(), "{:?}", lines("log-e"));
             ffi::free_instance::<TestModel>(c, "fmi2FreeInstance");
         }
+    }
+
+    #[test]
+    fn directional_derivatives_through_the_entry_point_check_state_pointers_and_lengths() {
+        let (c, _callbacks) = instance(c"log-dd", 0);
+        let (y, u) = ([3u32], [2u32]);
+        let mut out = [7.0];
+        let call = |seed: *const f64, out: *mut f64, n_seed: usize, adjoint: bool| {
+            let d = ffi::Derivative {
+                unknowns: (y.as_ptr(), 1),
+                knowns: (u.as_ptr(), 1),
+                seed: (seed, n_seed),
+                sensitivity: (out, 1),
+            };
+            // SAFETY: `c` is live until the free; every array holds what its length says
+            // or is the NULL under test.
+            unsafe {
+                ffi::directional_derivative::<TestModel>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    d,
+                    adjoint,
+                )
+            }
+        };
+        // Instantiated: not allowed (FMI 2.0.5 §4.2.4), and the instance is in error after.
+        assert_eq!(call(&1.0, out.as_mut_ptr(), 1, false), FMI2_ERROR);
+        let last = lines("log-dd").pop().unwrap().1;
+        assert!(last.contains("illegal call sequence"), "{last}");
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                ffi::transition::<TestModel>(c, Call::Reset, "fmi2Reset"),
+                FMI2_OK
+            );
+            assert_eq!(
+                ffi::enter_initialization_mode::<TestModel>(c, "fmi2EnterInitializationMode", None),
+                FMI2_OK
+            );
+        }
+        // Initialization Mode: the default model has q = 0.5, p = 1, so ∂r/∂u = 0.5.
+        assert_eq!(call(&2.0, out.as_mut_ptr(), 1, false), FMI2_OK);
+        assert_eq!(out, [1.0]);
+        assert_eq!(call(&2.0, out.as_mut_ptr(), 1, true), FMI2_OK);
+        assert_eq!(out, [1.0]);
+        for (seed, n_seed, expected) in [
+            (std::ptr::null(), 1, "the seed is NULL"),
+            (&1.0 as *const f64, 2, "the seed"),
+        ] {
+            // SAFETY: live instance.
+            unsafe {
+                assert_eq!(
+                    ffi::transition::<TestModel>(c, Call::Reset, "fmi2Reset"),
+                    FMI2_OK
+                )
+            };
+            unsafe {
+                ffi::enter_initialization_mode::<TestModel>(c, "fmi2EnterInitializationMode", None);
+            }
+            assert_eq!(call(seed, out.as_mut_ptr(), n_seed, false), FMI2_ERROR);
+            let last = lines("log-dd").pop().unwrap().1;
+            assert!(last.contains(expected), "{expected}: {last}");
+        }
+        assert_eq!(out, [1.0], "nothing written on an error");
+        // SAFETY: live instance, freed once.
+        unsafe { ffi::free_instance::<TestModel>(c, "fmi2FreeInstance") };
     }
 
     #[test]

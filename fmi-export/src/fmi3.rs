@@ -595,27 +595,47 @@ macro_rules! export_fmi3 {
                 fmi3ExitConfigurationMode();
                 fmi3ActivateModelPartition(clock: Fmi3ValueReference, time: Fmi3Float64);
             }
-            $crate::fmi3_unsupported! { GetDirectionalDerivative:
-                fmi3GetDirectionalDerivative(
-                    unknowns: *const Fmi3ValueReference,
-                    n_unknowns: usize,
-                    knowns: *const Fmi3ValueReference,
-                    n_knowns: usize,
-                    seed: *const f64,
-                    n_seed: usize,
-                    sensitivity: *mut f64,
-                    n_sensitivity: usize
-                );
-                fmi3GetAdjointDerivative(
-                    unknowns: *const Fmi3ValueReference,
-                    n_unknowns: usize,
-                    knowns: *const Fmi3ValueReference,
-                    n_knowns: usize,
-                    seed: *const f64,
-                    n_seed: usize,
-                    sensitivity: *mut f64,
-                    n_sensitivity: usize
-                );
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+                c: Fmi3Instance,
+                unknowns: *const Fmi3ValueReference,
+                n_unknowns: usize,
+                knowns: *const Fmi3ValueReference,
+                n_knowns: usize,
+                seed: *const f64,
+                n_seed: usize,
+                sensitivity: *mut f64,
+                n_sensitivity: usize,
+            ) -> Fmi3Status {
+                let d = ffi::Derivative {
+                    unknowns: (unknowns, n_unknowns),
+                    knowns: (knowns, n_knowns),
+                    seed: (seed, n_seed),
+                    sensitivity: (sensitivity, n_sensitivity),
+                };
+                unsafe {
+                    ffi::directional_derivative::<M>(c, "fmi3GetDirectionalDerivative", d, false)
+                }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+                c: Fmi3Instance,
+                unknowns: *const Fmi3ValueReference,
+                n_unknowns: usize,
+                knowns: *const Fmi3ValueReference,
+                n_knowns: usize,
+                seed: *const f64,
+                n_seed: usize,
+                sensitivity: *mut f64,
+                n_sensitivity: usize,
+            ) -> Fmi3Status {
+                let d = ffi::Derivative {
+                    unknowns: (unknowns, n_unknowns),
+                    knowns: (knowns, n_knowns),
+                    seed: (seed, n_seed),
+                    sensitivity: (sensitivity, n_sensitivity),
+                };
+                unsafe { ffi::directional_derivative::<M>(c, "fmi3GetAdjointDerivative", d, true) }
             }
             $crate::fmi3_unsupported! { GetRealOutputDerivatives:
                 fmi3GetOutputDerivatives(

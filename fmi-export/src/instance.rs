@@ -359,6 +359,61 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Whether the model provides directional derivatives (else the error the calls
+    /// return, before any argument is looked at).
+    pub fn directional_derivatives_provided(&self) -> Result<(), String> {
+        if M::DIRECTIONAL_DERIVATIVES {
+            Ok(())
+        } else {
+            Err("not supported by this FMU (see modelDescription.xml)".into())
+        }
+    }
+
+    /// `…GetDirectionalDerivative` (`adjoint`: FMI 3.0's `fmi3GetAdjointDerivative`,
+    /// `sensitivity[j] = Σ_i seed[i] · ∂unknowns[i]/∂knowns[j]`, from the model's
+    /// directional derivatives along each known's unit vector: the same partial
+    /// derivatives, so the adjoint is exactly the transpose). The seed must be finite,
+    /// and no non-finite sensitivity leaves with OK.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+        adjoint: bool,
+    ) -> Result<(), String> {
+        self.directional_derivatives_provided()?;
+        let (n_seed, n_sensitivity) = if adjoint {
+            (unknowns.len(), knowns.len())
+        } else {
+            (knowns.len(), unknowns.len())
+        };
+        self.check_len(seed.len(), "the seed", n_seed)?;
+        self.check_len(sensitivity.len(), "the sensitivity", n_sensitivity)?;
+        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(format!("seed[{k}] = {} is not a finite number", seed[k]));
+        }
+        let model = &self.sim.model;
+        let mut out = vec![0.0; n_sensitivity];
+        if adjoint {
+            let mut column = vec![0.0; unknowns.len()];
+            for (j, &known) in knowns.iter().enumerate() {
+                model.directional_derivative(unknowns, &[known], &[1.0], &mut column)?;
+                out[j] = seed.iter().zip(&column).map(|(s, c)| s * c).sum();
+            }
+        } else {
+            model.directional_derivative(unknowns, knowns, seed, &mut out)?;
+        }
+        if let Some(k) = out.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "sensitivity[{k}] = {} is not a finite number at this point",
+                out[k]
+            ));
+        }
+        sensitivity.copy_from_slice(&out);
+        Ok(())
+    }
+
     /// `…EnterEventMode` (Model Exchange).
     pub fn enter_event_mode(&mut self) {
         self.sim.state = State::EventMode;
@@ -1219,6 +1274,108 @@ mod tests {
         assert_eq!(
             i.sim,
             Instance::<TestModel>::new(Standard::Fmi2, Interface::CoSimulation).sim
+        );
+    }
+
+    #[test]
+    fn directional_and_adjoint_derivatives_are_the_models_checked_and_transposed() {
+        let mut i = Instance::<TestModel>::new(Standard::Fmi3, Interface::CoSimulation);
+        (i.sim.model.p, i.sim.model.q, i.sim.model.u) = (2.0, 0.5, 3.0);
+        let (y, u, q) = (3, 2, 1);
+        let mut out = [0.0];
+        i.directional_derivative(&[y], &[u, q], &[1.5, -2.0], &mut out, false)
+            .unwrap();
+        assert_eq!(out, [1.5 * (0.5 * 2.0) - 2.0 * (3.0 * 2.0)]);
+        // The adjoint is the transpose of the matrix the directional derivatives give,
+        // bit for bit.
+        let mut column = [0.0];
+        let mut matrix = [0.0; 2];
+        for (j, known) in [u, q].into_iter().enumerate() {
+            i.directional_derivative(&[y], &[known], &[1.0], &mut column, false)
+                .unwrap();
+            matrix[j] = column[0];
+        }
+        let mut adjoint = [0.0; 2];
+        i.directional_derivative(&[y], &[u, q], &[1.0], &mut adjoint, true)
+            .unwrap();
+        assert_eq!(adjoint, matrix);
+        i.directional_derivative(&[y], &[u, q], &[-0.25], &mut adjoint, true)
+            .unwrap();
+        assert_eq!(adjoint, [-0.25 * matrix[0], -0.25 * matrix[1]]);
+        // Lengths, a non-finite seed or result, and what the model refuses.
+        let err = |r: Result<(), String>| r.unwrap_err();
+        let mut two = [0.0; 2];
+        assert!(
+            err(i.directional_derivative(&[y], &[u], &[1.0, 2.0], &mut out, false))
+                .contains("the seed")
+        );
+        assert!(
+            err(i.directional_derivative(&[y], &[u], &[1.0], &mut two, false))
+                .contains("the sensitivity")
+        );
+        assert!(
+            err(i.directional_derivative(&[y], &[u, q], &[1.0, 2.0], &mut two, true))
+                .contains("the seed")
+        );
+        assert!(
+            err(i.directional_derivative(&[y], &[u], &[f64::NAN], &mut out, false))
+                .contains("seed[0] = NaN")
+        );
+        assert!(
+            err(i.directional_derivative(&[u], &[u], &[1.0], &mut out, false))
+                .contains("no derivative of value reference 2")
+        );
+        assert!(
+            err(i.directional_derivative(&[y], &[0], &[1.0], &mut out, false))
+                .contains("respect to value reference 0")
+        );
+        i.sim.model.q = f64::INFINITY;
+        assert!(
+            err(i.directional_derivative(&[y], &[u], &[1.0], &mut out, false))
+                .contains("sensitivity[0] = inf")
+        );
+        assert_eq!(
+            out,
+            [1.5 * (0.5 * 2.0) - 2.0 * (3.0 * 2.0)],
+            "nothing written on an error"
+        );
+        // No unknowns, no knowns: nothing to compute, nothing refused.
+        i.directional_derivative(&[], &[], &[], &mut [], false)
+            .unwrap();
+    }
+
+    #[test]
+    fn a_model_without_directional_derivatives_refuses_them_as_unsupported() {
+        /// A model with the trait's defaults.
+        #[derive(Clone, Default)]
+        struct Bare;
+        impl Model for Bare {
+            const INFO: crate::table::ModelInfo = TestModel::INFO;
+            fn variables() -> &'static [crate::table::Variable<Self>] {
+                &[]
+            }
+            fn initialize(&mut self, _: f64) -> Result<(), String> {
+                Ok(())
+            }
+            fn do_step(&mut self, _: f64, _: f64) -> Result<(), String> {
+                Ok(())
+            }
+            fn save_dynamic(&self, _: &mut Vec<f64>) {}
+            fn restore_dynamic(&mut self, _: &mut std::slice::Iter<'_, f64>) -> Result<(), String> {
+                Ok(())
+            }
+        }
+        let i = Instance::<Bare>::new(Standard::Fmi2, Interface::CoSimulation);
+        let unsupported = Err("not supported by this FMU (see modelDescription.xml)".into());
+        for adjoint in [false, true] {
+            assert_eq!(
+                i.directional_derivative(&[], &[], &[], &mut [], adjoint),
+                unsupported
+            );
+        }
+        assert_eq!(
+            Bare.directional_derivative(&[], &[], &[], &mut []),
+            Err("this model has no directional derivatives".into())
         );
     }
 }

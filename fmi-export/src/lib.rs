@@ -90,6 +90,23 @@ pub trait Model: Clone + Default + Send + 'static {
     fn derivatives(&self, _t: f64, _dx: &mut [f64]) -> Result<(), String> {
         Err("this model has no Model Exchange interface".into())
     }
+
+    /// Whether the model provides [`Model::directional_derivative`]; without (the
+    /// default), the calls are refused as unsupported.
+    const DIRECTIONAL_DERIVATIVES: bool = false;
+
+    /// Exact directional derivatives at the current point (FMI 2.0.5 §2.1.9, FMI 3.0.2
+    /// §2.2.11): `sensitivity[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` (the lengths
+    /// checked by the caller), each value reference checked by the model.
+    fn directional_derivative(
+        &self,
+        _unknowns: &[u32],
+        _knowns: &[u32],
+        _seed: &[f64],
+        _sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this model has no directional derivatives".into())
+    }
 }
 
 /// The value reference of FMI 3.0's independent variable `time`, which the FMI 3.0

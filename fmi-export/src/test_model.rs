@@ -3,7 +3,8 @@
 //! checked in-process, without a real FMU.
 //!
 //! `y` accumulates `u · q · p · h` over the steps; `initialize` refuses `p > 9`; a step
-//! with `u = 42` panics.
+//! with `u = 42` panics. Its directional derivatives are those of the rate `r = u · q ·
+//! p` (unknown `y`, knowns `u` and `q`): `∂r/∂u = q p`, `∂r/∂q = u p`.
 
 use crate::Model;
 use crate::table::{Causality, Initial, ModelInfo, Type, Value, Variability, Variable};
@@ -159,6 +160,34 @@ impl Model for TestModel {
 
     fn save_dynamic(&self, out: &mut Vec<f64>) {
         out.extend([self.y, self.steps, f64::from(u8::from(self.initialised))]);
+    }
+
+    const DIRECTIONAL_DERIVATIVES: bool = true;
+
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        let rate = |known: u32| match known {
+            2 => Ok(self.q * self.p),
+            1 => Ok(self.u * self.p),
+            vr => Err(format!(
+                "no derivative with respect to value reference {vr}"
+            )),
+        };
+        for (out, &unknown) in sensitivity.iter_mut().zip(unknowns) {
+            if unknown != 3 {
+                return Err(format!("no derivative of value reference {unknown}"));
+            }
+            *out = 0.0;
+            for (&known, &s) in knowns.iter().zip(seed) {
+                *out += rate(known)? * s;
+            }
+        }
+        Ok(())
     }
 
     fn restore_dynamic(&mut self, words: &mut std::slice::Iter<'_, f64>) -> Result<(), String> {
