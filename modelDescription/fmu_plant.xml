@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="CranePlant" guid="{062a6a22-8b2e-d9b3-aa19-ea0167d7765c}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" completedIntegratorStepNotNeeded="true"/>
-  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
+  <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
+  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -112,10 +112,10 @@
     <ScalarVariable name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them, and then its directional derivatives are x&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them, and then its directional derivatives are theta&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="x_resolution" valueReference="30" description="Encoder resolution of x_meas (0: exact)" causality="parameter" variability="fixed" initial="exact">
@@ -169,10 +169,10 @@
     <ScalarVariable name="omega_noise" valueReference="54" description="Standard deviation of the Gaussian noise on omega_meas" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them, and then its directional derivatives are v&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them, and then its directional derivatives are omega&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
   </ModelVariables>
@@ -182,19 +182,19 @@
       <Unknown index="15" dependencies="15"/>
       <Unknown index="16" dependencies="16"/>
       <Unknown index="17" dependencies="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
+      <Unknown index="18" dependencies="11"/>
+      <Unknown index="19" dependencies="12 15 16 17"/>
+      <Unknown index="20" dependencies="13 15 16 17"/>
+      <Unknown index="21" dependencies="14"/>
+      <Unknown index="22" dependencies="16"/>
+      <Unknown index="40" dependencies="15"/>
+      <Unknown index="41" dependencies="17"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
+      <Unknown index="31" dependencies="15"/>
+      <Unknown index="32" dependencies="11 12 13 15 16 17"/>
+      <Unknown index="33" dependencies="17"/>
+      <Unknown index="34" dependencies="11 12 13 15 16 17"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="14"/>

@@ -43,6 +43,9 @@ pub struct Jacobian {
     pub states: [[f64; 4]; 4],
     /// `B = ∂f/∂(F, d1_ext, d2_ext)`.
     pub inputs: [[f64; 3]; 4],
+    /// `∂(d1_model, d2_model)/∂(x, v, θ, ω)`: the disturbance model's part of the total
+    /// disturbances `d1`, `d2` (whose `∂/∂d_ext` is 1).
+    pub disturbances: [[f64; 4]; 2],
 }
 
 /// Partial derivatives of one quantity with respect to `(v, θ, ω, F, d1_ext, d2_ext)`.
@@ -89,7 +92,12 @@ impl PlantConfig {
             [0.0; 3],
             [dw[3], dw[4], dw[5]],
         ];
-        Jacobian { states, inputs }
+        let disturbances = [[0.0, dd1[0], dd1[1], dd1[2]], [0.0, dd2[0], dd2[1], dd2[2]]];
+        Jacobian {
+            states,
+            inputs,
+            disturbances,
+        }
     }
 
     /// `(∂d1, ∂d2)` of the disturbance model with respect to `(v, θ, ω)`.
@@ -231,6 +239,30 @@ mod tests {
                         j.states.iter().all(|row| row[0] == 0.0),
                         "nothing depends on x"
                     );
+                    // The disturbances' part, against central differences of the model.
+                    for k in 0..3 {
+                        let d = |h: f64| {
+                            let at = |h: f64| {
+                                let mut s = s;
+                                *[&mut s.v, &mut s.theta, &mut s.omega][k] += h;
+                                c.disturbance.evaluate(&c.params, &s)
+                            };
+                            let (a, b) = (at(h), at(-h));
+                            [(a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h)]
+                        };
+                        let (coarse, fine) = (d(1e-5), d(5e-6));
+                        for i in 0..2 {
+                            let error = (fine[i] - coarse[i]).abs() + 1e-9;
+                            let exact = j.disturbances[i][k + 1];
+                            assert!(
+                                (exact - fine[i]).abs() <= 10.0 * error,
+                                "{disturbance:?} {s:?}: ∂d{}/∂q{k} {exact} vs {}",
+                                i + 1,
+                                fine[i]
+                            );
+                        }
+                        assert_eq!(j.disturbances[0][0], 0.0);
+                    }
                 }
             }
         }

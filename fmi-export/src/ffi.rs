@@ -891,12 +891,13 @@ pub unsafe fn directional_derivative<M: Model>(
     unsafe {
         guard::<M>(c, Call::GetDirectionalDerivative, name, |comp| {
             comp.instance.directional_derivatives_provided()?;
-            let unknowns = slice(d.unknowns.0, d.unknowns.1, "the unknowns")?;
-            let knowns = slice(d.knowns.0, d.knowns.1, "the knowns")?;
-            let seed = slice(d.seed.0, d.seed.1, "the seed")?;
+            // Copied before the result is written: a host may pass one array for both.
+            let unknowns = slice(d.unknowns.0, d.unknowns.1, "the unknowns")?.to_vec();
+            let knowns = slice(d.knowns.0, d.knowns.1, "the knowns")?.to_vec();
+            let seed = slice(d.seed.0, d.seed.1, "the seed")?.to_vec();
             let sensitivity = slice_mut(d.sensitivity.0, d.sensitivity.1, "the sensitivity")?;
             comp.instance
-                .directional_derivative(unknowns, knowns, seed, sensitivity, adjoint)
+                .directional_derivative(&unknowns, &knowns, &seed, sensitivity, adjoint)
                 .map(|()| OK)
         })
     }

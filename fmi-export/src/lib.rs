@@ -95,6 +95,14 @@ pub trait Model: Clone + Default + Send + 'static {
     /// default), the calls are refused as unsupported.
     const DIRECTIONAL_DERIVATIVES: bool = false;
 
+    /// The knowns, by variable name, that unknown `unknown` (a state derivative, or an
+    /// output under Model Exchange) depends on, for `<ModelStructure>`'s `dependencies`:
+    /// the structure of [`Model::directional_derivative`] for every parameter value.
+    /// `None` (the default): none declared (the XML's defaults then).
+    fn dependencies(_unknown: &str) -> Option<&'static [&'static str]> {
+        None
+    }
+
     /// Exact directional derivatives at the current point (FMI 2.0.5 §2.1.9, FMI 3.0.2
     /// §2.2.11): `sensitivity[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` (the lengths
     /// checked by the caller), each value reference checked by the model.

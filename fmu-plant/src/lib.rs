@@ -87,7 +87,91 @@ impl PlantFmu {
     }
 }
 
+/// The knowns of the directional derivatives, the columns of [`PlantFmu::partials`]:
+/// the states, then the inputs.
+const KNOWNS: [&str; 7] = ["x", "v", "theta", "omega", "F", "d1_ext", "d2_ext"];
+/// The state derivatives and the exact readings, in the order of the states.
+const DERIVATIVES: [&str; 4] = ["der(x)", "der(v)", "der(theta)", "der(omega)"];
+const READINGS: [&str; 4] = ["x_meas", "v_meas", "theta_meas", "omega_meas"];
+
+/// The name of the variable of value reference `vr` ("" for none).
+fn name_of(vr: u32) -> &'static str {
+    VARIABLES.iter().find(|v| v.vr == vr).map_or("", |v| v.name)
+}
+
+/// The column of known `vr` in [`KNOWNS`].
+fn known_column(vr: u32) -> Result<usize, String> {
+    let name = name_of(vr);
+    KNOWNS.iter().position(|k| *k == name).ok_or_else(|| {
+        format!(
+            "value reference {vr} ({}): derivatives are taken with respect to the states \
+             x, v, theta, omega and the inputs F, d1_ext, d2_ext only",
+            if name.is_empty() { "no variable" } else { name }
+        )
+    })
+}
+
 impl PlantFmu {
+    /// The partial derivatives of unknown `vr` with respect to [`KNOWNS`] at the current
+    /// point, from the exact Jacobian `j` of the right-hand side ([`crane::jacobian`]).
+    /// After initialisation for Co-Simulation the outputs are those of the last step,
+    /// held until the next: they do not depend on the inputs set since (no direct
+    /// feedthrough); under Model Exchange, and before initialisation, they are functions
+    /// of the current states and inputs. The rig's sensors (quantisation, noise) make
+    /// `*_meas` not differentiable: with any of them on, those are refused.
+    fn partials(&self, j: &crane::jacobian::Jacobian, vr: u32) -> Result<[f64; 7], String> {
+        let name = name_of(vr);
+        let unit = |k: usize| std::array::from_fn(|c| if c == k { 1.0 } else { 0.0 });
+        let held = self.plant.is_some() && !self.model_exchange;
+        let exact_sensors = self
+            .config
+            .sensors
+            .channels()
+            .iter()
+            .all(|(_, v)| *v == 0.0);
+        let state = ["x", "v", "theta", "omega"].iter().position(|n| *n == name);
+        let reading = READINGS.iter().position(|n| *n == name);
+        if let Some(r) = DERIVATIVES.iter().position(|n| *n == name) {
+            let (a, b) = (j.states[r], j.inputs[r]);
+            return Ok([a[0], a[1], a[2], a[3], b[0], b[1], b[2]]);
+        }
+        if let Some(k) = state.or(reading.filter(|_| exact_sensors)) {
+            return Ok(unit(k));
+        }
+        if reading.is_some() {
+            return Err(format!(
+                "{name}: the rig's sensors quantise it or add noise, so it has no derivative"
+            ));
+        }
+        let feedthrough = if held { 0.0 } else { 1.0 };
+        Ok(match name {
+            "d1" | "d2" => {
+                let r = usize::from(name == "d2");
+                let d = j.disturbances[r];
+                let mut row = [d[0], d[1], d[2], d[3], 0.0, 0.0, 0.0];
+                row[5 + r] = feedthrough;
+                row
+            }
+            // Before initialisation F_applied is 0; under Model Exchange it is F.
+            "F_applied" => [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                f64::from(u8::from(self.model_exchange)),
+                0.0,
+                0.0,
+            ],
+            _ => {
+                return Err(format!(
+                    "value reference {vr} ({}): derivatives are of the state derivatives \
+                     der(x) … der(omega) and the outputs only",
+                    if name.is_empty() { "no variable" } else { name }
+                ));
+            }
+        })
+    }
+
     /// The shipped rig ([`crane::rig::presets`]: the deployment study's scenario R2): its
     /// sensors and drive on a fresh instance, what `modelDescription/rig.ssv` sets.
     pub fn rig() -> Self {
@@ -261,14 +345,14 @@ static VARIABLES: [Variable<PlantFmu>; 41] = [
     real_output!(
         27,
         "x_meas",
-        "Cart position as the rig's encoder reads it (resolution, noise; x without them)",
+        "Cart position as the rig's encoder reads it (resolution, noise; x without them, and then its directional derivatives are x's; with them it has none)",
         Some("m"),
         |m: &PlantFmu| m.outputs().x_meas
     ),
     real_output!(
         28,
         "theta_meas",
-        "Swing angle as the rig's angle sensor reads it (resolution, noise; theta without them)",
+        "Swing angle as the rig's angle sensor reads it (resolution, noise; theta without them, and then its directional derivatives are theta's; with them it has none)",
         Some("rad"),
         |m: &PlantFmu| m.outputs().theta_meas
     ),
@@ -429,14 +513,14 @@ static VARIABLES: [Variable<PlantFmu>; 41] = [
     real_output!(
         55,
         "v_meas",
-        "Cart velocity as the rig's tachometer reads it (resolution, noise; v without them)",
+        "Cart velocity as the rig's tachometer reads it (resolution, noise; v without them, and then its directional derivatives are v's; with them it has none)",
         Some("m/s"),
         |m: &PlantFmu| m.outputs().v_meas
     ),
     real_output!(
         56,
         "omega_meas",
-        "Swing rate as the rig's gyro reads it (resolution, noise; omega without them)",
+        "Swing rate as the rig's gyro reads it (resolution, noise; omega without them, and then its directional derivatives are omega's; with them it has none)",
         Some("rad/s"),
         |m: &PlantFmu| m.outputs().omega_meas
     ),
@@ -531,6 +615,47 @@ impl Model for PlantFmu {
         if let [x, v, theta, omega] = dx {
             let d = self.derivative();
             (*x, *v, *theta, *omega) = (d.x, d.v, d.theta, d.omega);
+        }
+        Ok(())
+    }
+
+    const DIRECTIONAL_DERIVATIVES: bool = true;
+
+    fn dependencies(unknown: &str) -> Option<&'static [&'static str]> {
+        // The sparsity of `crane::jacobian` (nothing depends on x) and of the outputs.
+        const MOTION: &[&str] = &["v", "theta", "omega", "F", "d1_ext", "d2_ext"];
+        Some(match unknown {
+            "der(x)" => &["v"],
+            "der(theta)" => &["omega"],
+            "der(v)" | "der(omega)" => MOTION,
+            "x" | "x_meas" => &["x"],
+            "v" | "v_meas" => &["v"],
+            "theta" | "theta_meas" => &["theta"],
+            "omega" | "omega_meas" => &["omega"],
+            "d1" => &["v", "theta", "omega", "d1_ext"],
+            "d2" => &["v", "theta", "omega", "d2_ext"],
+            "F_applied" => &["F"],
+            _ => return None,
+        })
+    }
+
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        let columns = knowns
+            .iter()
+            .map(|&vr| known_column(vr))
+            .collect::<Result<Vec<_>, _>>()?;
+        let j = self
+            .config
+            .jacobian(&self.state(), self.force, self.d1_ext, self.d2_ext);
+        for (out, &vr) in sensitivity.iter_mut().zip(unknowns) {
+            let row = self.partials(&j, vr)?;
+            *out = columns.iter().zip(seed).map(|(&k, s)| row[k] * s).sum();
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="CranePlant" instantiationToken="{062a6a22-8b2e-d9b3-aa19-ea0167d7765c}" description="Overhead crane (cart + payload), exact nonlinear dynamics with friction and drag (Lin &amp; Wu 2026)" version="0.1.0" generationTool="crane-fmu" variableNamingConvention="flat">
-  <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
+  <ModelExchange modelIdentifier="fmu_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
+  <CoSimulation modelIdentifier="fmu_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true"/>
   <UnitDefinitions>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -82,8 +82,8 @@
     <Float64 name="F_applied" valueReference="24" description="Force integrated over the last step, through the drive if set (0 before the first)" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
     <Float64 name="d1" valueReference="25" description="Total matched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
     <Float64 name="d2" valueReference="26" description="Total mismatched disturbance at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="N.m"/>
-    <Float64 name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
-    <Float64 name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
+    <Float64 name="x_meas" valueReference="27" description="Cart position as the rig&apos;s encoder reads it (resolution, noise; x without them, and then its directional derivatives are x&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="theta_meas" valueReference="28" description="Swing angle as the rig&apos;s angle sensor reads it (resolution, noise; theta without them, and then its directional derivatives are theta&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
     <Float64 name="x_resolution" valueReference="30" description="Encoder resolution of x_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.0" max="1.0" start="0.0"/>
     <Float64 name="theta_resolution" valueReference="31" description="Resolution of theta_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="0.0" max="1.0" start="0.0"/>
     <Float64 name="x_noise" valueReference="32" description="Standard deviation of the Gaussian noise on x_meas" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.0" max="1.0" start="0.0"/>
@@ -101,25 +101,25 @@
     <Float64 name="v_noise" valueReference="52" description="Standard deviation of the Gaussian noise on v_meas" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="0.0" max="1.0" start="0.0"/>
     <Float64 name="omega_resolution" valueReference="53" description="Gyro resolution of omega_meas (0: exact)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0.0" max="1.0" start="0.0"/>
     <Float64 name="omega_noise" valueReference="54" description="Standard deviation of the Gaussian noise on omega_meas" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0.0" max="1.0" start="0.0"/>
-    <Float64 name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
-    <Float64 name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them)" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="v_meas" valueReference="55" description="Cart velocity as the rig&apos;s tachometer reads it (resolution, noise; v without them, and then its directional derivatives are v&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="omega_meas" valueReference="56" description="Swing rate as the rig&apos;s gyro reads it (resolution, noise; omega without them, and then its directional derivatives are omega&apos;s; with them it has none)" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies="20"/>
     <Output valueReference="21" dependencies="21"/>
     <Output valueReference="22" dependencies="22"/>
     <Output valueReference="23" dependencies="23"/>
-    <Output valueReference="24"/>
-    <Output valueReference="25"/>
-    <Output valueReference="26"/>
-    <Output valueReference="27"/>
-    <Output valueReference="28"/>
-    <Output valueReference="55"/>
-    <Output valueReference="56"/>
-    <ContinuousStateDerivative valueReference="40"/>
-    <ContinuousStateDerivative valueReference="41"/>
-    <ContinuousStateDerivative valueReference="42"/>
-    <ContinuousStateDerivative valueReference="43"/>
+    <Output valueReference="24" dependencies="10"/>
+    <Output valueReference="25" dependencies="11 21 22 23"/>
+    <Output valueReference="26" dependencies="12 21 22 23"/>
+    <Output valueReference="27" dependencies="20"/>
+    <Output valueReference="28" dependencies="22"/>
+    <Output valueReference="55" dependencies="21"/>
+    <Output valueReference="56" dependencies="23"/>
+    <ContinuousStateDerivative valueReference="40" dependencies="21"/>
+    <ContinuousStateDerivative valueReference="41" dependencies="10 11 12 21 22 23"/>
+    <ContinuousStateDerivative valueReference="42" dependencies="23"/>
+    <ContinuousStateDerivative valueReference="43" dependencies="10 11 12 21 22 23"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="22"/>

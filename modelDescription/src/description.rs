@@ -220,6 +220,14 @@ fn write_xml<M: Model>(
     if !v3 {
         common.push(("canNotUseMemoryManagementFunctions", "true"));
     }
+    if M::DIRECTIONAL_DERIVATIVES {
+        if v3 {
+            common.push(("providesDirectionalDerivatives", "true"));
+            common.push(("providesAdjointDerivatives", "true"));
+        } else {
+            common.push(("providesDirectionalDerivative", "true"));
+        }
+    }
     if model_exchange {
         let mut me = common.clone();
         me.push(if v3 {
@@ -367,13 +375,28 @@ fn write_xml<M: Model>(
         .map(|(i, _)| i)
         .collect();
     // Co-Simulation alone: every output is a state of the FMU (no direct feedthrough).
-    // With Model Exchange, an output that is a continuous state depends on itself and
-    // any other on every known (F_applied = F there).
+    // With Model Exchange, what the model declares (`Model::dependencies`), else an
+    // output that is a continuous state depends on itself and any other on every known
+    // (F_applied = F there).
+    let declared = |row: usize| {
+        M::dependencies(variables[row].name).map(|names| {
+            // In ascending order of index (FMI 2.0) or value reference (FMI 3.0).
+            let mut known: Vec<usize> = names
+                .iter()
+                .map(|n| {
+                    let known = variables.iter().position(|v| v.name == *n);
+                    known.unwrap_or_else(|| panic!("{}: no known {n}", variables[row].name))
+                })
+                .collect();
+            known.sort_unstable_by_key(|&k| if v3 { variables[k].vr as usize } else { k });
+            known.iter().map(|&k| id(k)).collect::<Vec<_>>().join(" ")
+        })
+    };
     let dependencies = |row: usize| -> Option<String> {
         if !model_exchange {
             Some(String::new())
         } else {
-            states.iter().find(|(s, _)| *s == row).map(|_| id(row))
+            declared(row).or_else(|| states.iter().find(|(s, _)| *s == row).map(|_| id(row)))
         }
     };
     let derivatives: Vec<usize> = states.iter().map(|&(_, d)| d).collect();
@@ -423,7 +446,7 @@ fn write_xml<M: Model>(
         grouped("Derivatives"),
         derivative,
         &derivatives,
-        false,
+        true,
     )?;
     section(
         &mut x,

@@ -15,10 +15,15 @@
 //! - Units: SI base units; angles display in degrees (FMI 3.0: through one
 //!   `<Float64Type>` per unit).
 //! - `<ModelStructure>`: a Co-Simulation-only model's outputs are states of the FMU (no
-//!   direct feedthrough), so they give `dependencies=""`; with Model Exchange a state
-//!   output depends on its state and the others on every known (the plant's
-//!   `F_applied = F` there); `<Derivatives>` / `<ContinuousStateDerivative>` list the
-//!   `der(…)` variables; the initial unknowns are the outputs and the derivatives.
+//!   direct feedthrough), so they give `dependencies=""`; with Model Exchange the
+//!   outputs and the `der(…)` variables (`<Derivatives>` / `<ContinuousStateDerivative>`)
+//!   give the knowns the model declares (`Model::dependencies`: the plant's, the
+//!   sparsity of its exact Jacobian), in ascending order; without a declaration a state
+//!   output depends on its state and the rest on every known. The initial unknowns are
+//!   the outputs and the derivatives.
+//! - A model with directional derivatives (`Model::DIRECTIONAL_DERIVATIVES`) says so in
+//!   both interfaces: FMI 2.0 `providesDirectionalDerivative`, FMI 3.0
+//!   `providesDirectionalDerivatives` and `providesAdjointDerivatives`.
 //! - Packing is byte-reproducible: fixed entry order and timestamps, no wall clock.
 //! - Only portable libraries are packed: [`elf`] reads what a library needs and the
 //!   packer refuses one above the glibc 2.17 floor or linked beyond the C runtime.

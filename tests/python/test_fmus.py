@@ -61,8 +61,9 @@ def test_choices_are_integers_that_say_what_each_code_means(plant_fmu, controlle
 
 def test_model_structure_has_no_direct_feedthrough(plant_fmu, controller_fmu):
     """The controller (Co-Simulation only): no output depends on an input. The plant's
-    XML also serves Model Exchange, where a state output depends on its state and the
-    others (F_applied = F there) on every known; its derivatives are listed."""
+    XML also serves Model Exchange: its outputs and derivatives list the knowns they
+    depend on, the sparsity of its exact Jacobian (fmu-plant/tests/directional.rs checks
+    that these are exactly the nonzero entries), as fmpy reads them."""
     for fmu in (plant_fmu, controller_fmu):
         md = read_model_description(fmu)
         outputs = [v for v in md.modelVariables if v.causality == "output"]
@@ -70,15 +71,23 @@ def test_model_structure_has_no_direct_feedthrough(plant_fmu, controller_fmu):
     controller = read_model_description(controller_fmu)
     assert all(u.dependencies == [] for u in controller.outputs)
     assert controller.modelExchange is None and controller.derivatives == []
+    assert not controller.coSimulation.providesDirectionalDerivative
     plant = read_model_description(plant_fmu)
+    assert plant.coSimulation.providesDirectionalDerivative
+    assert plant.modelExchange.providesDirectionalDerivative
     states = {u.variable.derivative.name: u.variable for u in plant.derivatives}
     assert list(states) == ["x", "v", "theta", "omega"]
     assert [u.variable.name for u in plant.derivatives] == ["der(x)", "der(v)", "der(theta)", "der(omega)"]
-    for u in plant.outputs:
-        if u.variable.name in states:
-            assert u.dependencies == [u.variable], u.variable.name
-        else:
-            assert u.dependencies is None, u.variable.name
+    motion = ["F", "d1_ext", "d2_ext", "v", "theta", "omega"]
+    expected = {
+        "der(x)": ["v"], "der(v)": motion, "der(theta)": ["omega"], "der(omega)": motion,
+        "x": ["x"], "v": ["v"], "theta": ["theta"], "omega": ["omega"],
+        "x_meas": ["x"], "v_meas": ["v"], "theta_meas": ["theta"], "omega_meas": ["omega"],
+        "d1": ["d1_ext", "v", "theta", "omega"], "d2": ["d2_ext", "v", "theta", "omega"],
+        "F_applied": ["F"],
+    }
+    for u in plant.outputs + plant.derivatives:
+        assert [d.name for d in u.dependencies] == expected[u.variable.name], u.variable.name
 
 
 def force_step(plant_fmu, force, stop_time=5.0):

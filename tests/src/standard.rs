@@ -29,8 +29,10 @@ pub const STATES: [St; 5] = [
 
 /// FMI 2.0.5 §4.2.4, columns instantiated, Initialization Mode, stepComplete,
 /// terminated, error ("x" and the numbered conditions count as allowed), and whether
-/// these FMUs support the function (capability flags false: directional derivatives,
-/// input/output derivatives, asynchronous steps; Model Exchange is not offered).
+/// every FMU here supports the function (capability flags false: input/output
+/// derivatives, asynchronous steps; directional derivatives where the FMU's description
+/// declares them, which the conformance suite reads; Model Exchange is not offered in
+/// Co-Simulation).
 pub const TABLE: [(&str, [u8; 5], bool); 43] = {
     const ALL: [u8; 5] = [1, 1, 1, 1, 1];
     const NONE: [u8; 5] = [0, 0, 0, 0, 0];

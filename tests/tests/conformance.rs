@@ -271,13 +271,28 @@ fn probe_error(host: &Host, c: fmi2Component) -> bool {
     unsafe { host.lib.fmi2SetReal(c, null(), 0, null()) == ERROR }
 }
 
+/// Whether the FMU's description declares `providesDirectionalDerivative` (for
+/// Co-Simulation, which these calls are made through).
+fn provides_directional_derivative(host: &Host) -> bool {
+    use fmi::traits::FmiImport;
+    host.fmu
+        .model_description()
+        .co_simulation
+        .as_ref()
+        .and_then(|cs| cs.provides_directional_derivative)
+        .unwrap_or(false)
+}
+
 #[test]
 fn every_function_in_every_state_gives_the_standards_status() {
     let mut pairs = 0;
     let mut failures = Vec::new();
     for s in &SUBJECTS {
         let host = Host::new(s.id);
+        let derivatives = provides_directional_derivative(&host);
         for (function, allowed, supported) in TABLE {
+            // A capability the FMU declares in its own description.
+            let supported = supported || function == "fmi2GetDirectionalDerivative" && derivatives;
             for (k, state) in STATES.into_iter().enumerate() {
                 let name = format!("cf-{}-{function}-{state:?}", s.id);
                 let (c, t) = enter(&host, &name, state);
@@ -934,6 +949,12 @@ fn freed_and_foreign_fmu_states_are_refused_and_a_second_free_is_ignored() {
 
 #[test]
 fn null_everywhere_is_an_error_never_a_crash() {
+    // The plant declares directional derivatives: a NULL array is then refused as such.
+    let directional = if provides_directional_derivative(&Host::new("fmu_plant")) {
+        "is NULL"
+    } else {
+        "not supported"
+    };
     use fmi::fmi2::binding::Fmi2Binding;
     type Call = fn(&Fmi2Binding, fmi2Component) -> fmi2Status;
     // Every instance function with a NULL component (valid other arguments).
@@ -1212,22 +1233,22 @@ fn null_everywhere_is_an_error_never_a_crash() {
             (
                 "GetDirectionalDerivative vUnknown_ref",
                 |l, c| l.fmi2GetDirectionalDerivative(c, null(), 1, &0, 1, &1.0, &mut 0.0),
-                "not supported",
+                directional,
             ),
             (
                 "GetDirectionalDerivative vKnown_ref",
                 |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, null(), 1, &1.0, &mut 0.0),
-                "not supported",
+                directional,
             ),
             (
                 "GetDirectionalDerivative dvKnown",
                 |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, &0, 1, null(), &mut 0.0),
-                "not supported",
+                directional,
             ),
             (
                 "GetDirectionalDerivative dvUnknown",
                 |l, c| l.fmi2GetDirectionalDerivative(c, &0, 1, &0, 1, &1.0, null_mut()),
-                "not supported",
+                directional,
             ),
             (
                 "SetRealInputDerivatives vr",

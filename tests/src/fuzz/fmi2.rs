@@ -73,6 +73,8 @@ pub(crate) struct Fmi2 {
     outputs: Vec<u32>,
     integers: Vec<u32>,
     booleans: Vec<u32>,
+    /// The description declares `providesDirectionalDerivative`.
+    derivatives: bool,
 }
 
 impl Fmi2 {
@@ -91,6 +93,11 @@ impl Fmi2 {
         let outputs = of(&|v| matches!(v.elem, E::Real(_)) && v.causality == Causality::Output);
         let integers = of(&|v| matches!(v.elem, E::Enumeration | E::Integer(_)));
         let booleans = of(&|v| matches!(v.elem, E::Boolean(_)));
+        let derivatives = md
+            .co_simulation
+            .as_ref()
+            .and_then(|cs| cs.provides_directional_derivative)
+            .unwrap_or(false);
         Self {
             kind,
             host,
@@ -99,6 +106,7 @@ impl Fmi2 {
             outputs,
             integers,
             booleans,
+            derivatives,
         }
     }
 
@@ -172,7 +180,14 @@ impl Api for Fmi2 {
             St::Error | St::Event | St::Continuous => standard::St::Error,
         };
         // fmi2GetTypesPlatform and fmi2GetVersion take no instance: they answer anywhere.
+        // Directional derivatives: where the table allows them, if the FMU declares them.
+        let declared = function == "fmi2GetDirectionalDerivative"
+            && self.derivatives
+            && TABLE
+                .iter()
+                .any(|(f, row, _)| *f == function && row[state.column()] == 1);
         standard::allowed(function, state)
+            || declared
             || matches!(function, "fmi2GetTypesPlatform" | "fmi2GetVersion")
     }
 
@@ -541,8 +556,9 @@ impl Api for Fmi2 {
                         (status, None)
                     }
                 }
-                "fmi2GetDirectionalDerivative" => (
-                    lib.fmi2GetDirectionalDerivative(
+                "fmi2GetDirectionalDerivative" => {
+                    // The seed and the result in one array, as a careless host may pass.
+                    let status = lib.fmi2GetDirectionalDerivative(
                         c,
                         vr_ptr,
                         n,
@@ -550,9 +566,10 @@ impl Api for Fmi2 {
                         n,
                         reals.as_ptr(),
                         reals.as_mut_ptr(),
-                    ),
-                    None,
-                ),
+                    );
+                    values = Some(reals[..n.min(3)].to_vec());
+                    (status, None)
+                }
                 "fmi2SetRealInputDerivatives" => (
                     lib.fmi2SetRealInputDerivatives(c, vr_ptr, n, ints.as_ptr(), reals.as_ptr()),
                     None,
