@@ -11,22 +11,17 @@ exact derivative must lie within 10 times that (near rest the friction's tanh(50
 makes the third derivative large, which the estimate follows).
 """
 
-import ctypes
+import json
 import math
+import subprocess
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Model
-from fmpy.fmi3 import FMU3Model
 
-from conftest import FMU_DIR, packaged
+from conftest import FMU_DIR, ROOT, packaged
+from crane_master import CASES
+from linearize import DERIVATIVES, INPUTS, KNOWNS, OUTPUTS, STATES
 
-STATES = ["x", "v", "theta", "omega"]
-INPUTS = ["F", "d1_ext", "d2_ext"]
-KNOWNS = STATES + INPUTS
-DERIVATIVES = ["der(x)", "der(v)", "der(theta)", "der(omega)"]
-OUTPUTS = ["x", "v", "theta", "omega", "d1", "d2", "F_applied"]
 UNKNOWNS = DERIVATIVES + OUTPUTS
 
 POINTS = [
@@ -36,71 +31,33 @@ POINTS = [
     [3.0, 1e-3, 1e-3, 0.0, 0.5, 0.0, 0.0],
     [3.0, -2e-4, 0.0, 2e-3, 0.0, 0.0, 0.0],
 ]
+# The paper's three load cases.
+LOADS = [(c["m"], c["L"]) for name, c in CASES.items() if name != "disturbed"]
 
 
 class Plant:
-    """The plant's Model Exchange instance through fmpy, in Continuous-Time Mode."""
+    """The plant's Model Exchange instance through fmpy (`linearize.Plant`), and every
+    unknown at a point."""
 
-    def __init__(self, standard, disturbance=2, m=8.0, length=1.2, big_m=50.0):
+    def __init__(self, standard, disturbance=2, m=8.0, length=1.2):
+        import linearize
+
         path = packaged("fmu_plant") if standard == 2 else str(FMU_DIR / "fmi3" / "fmu_plant.fmu")
-        self.md = read_model_description(path)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.unzipped = extract(path)
-        cls = FMU2Model if standard == 2 else FMU3Model
-        # fmpy's guid is FMI 3.0's instantiationToken there.
-        self.fmu = cls(
-            guid=self.md.guid,
-            unzipDirectory=self.unzipped,
-            modelIdentifier="fmu_plant",
-            instanceName="directional",
-        )
-        self.standard = standard
-        self.fmu.instantiate()
-        if standard == 2:
-            self.fmu.setupExperiment(startTime=0.0)
-            self.fmu.enterInitializationMode()
-            self.fmu.setInteger([self.vr["disturbance"]], [disturbance])
-            self.fmu.setReal([self.vr["m"], self.vr["L"], self.vr["M"]], [m, length, big_m])
-            self.fmu.exitInitializationMode()
-            self.fmu.newDiscreteStates()
-        else:
-            self.fmu.enterInitializationMode(startTime=0.0)
-            self.fmu.setInt32([self.vr["disturbance"]], [disturbance])
-            self.fmu.setFloat64([self.vr["m"], self.vr["L"], self.vr["M"]], [m, length, big_m])
-            self.fmu.exitInitializationMode()
-            self.fmu.updateDiscreteStates()
-        self.fmu.enterContinuousTimeMode()
+        self.inner = linearize.Plant(path, standard, {"disturbance": disturbance, "m": m, "L": length})
+        self.md, self.vr, self.fmu = self.inner.md, self.inner.vr, self.inner.fmu
 
     def place(self, p):
-        x = (ctypes.c_double * 4)(*p[:4])
-        self.fmu.setContinuousStates(x, 4)
-        refs = [self.vr[n] for n in INPUTS]
-        if self.standard == 2:
-            self.fmu.setReal(refs, list(p[4:]))
-        else:
-            self.fmu.setFloat64(refs, list(p[4:]))
+        self.inner.place(p)
 
     def unknowns(self, p):
         self.place(p)
-        refs = [self.vr[n] for n in UNKNOWNS]
-        if self.standard == 2:
-            return np.array(self.fmu.getReal(refs))
-        return np.array(self.fmu.getFloat64(refs))
+        return self.inner.get(UNKNOWNS)
 
     def matrix(self, unknowns=UNKNOWNS, knowns=KNOWNS):
-        """The Jacobian, column by column: one directional derivative per unit seed."""
-        u = [self.vr[n] for n in unknowns]
-        columns = []
-        for k in knowns:
-            if self.standard == 2:
-                columns.append(self.fmu.getDirectionalDerivative(u, [self.vr[k]], [1.0]))
-            else:
-                columns.append(self.fmu.getDirectionalDerivative(u, [self.vr[k]], [1.0], len(u)))
-        return np.array(columns).T
+        return self.inner.matrix(unknowns, knowns)
 
     def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
+        self.inner.free()
 
 
 @pytest.fixture(params=[2, 3], ids=["fmi2", "fmi3"])
@@ -154,15 +111,13 @@ def test_both_standards_give_the_same_bits_and_the_adjoint_is_the_transpose():
 
 @pytest.mark.parametrize(
     "m, length",
-    [(8.0, 1.2), (2.0, 0.8), (40.0, 3.0)]
-    + [tuple(v) for v in np.random.default_rng(30).uniform([0.5, 0.3], [60.0, 5.0], (5, 2))],
+    LOADS + [tuple(v) for v in np.random.default_rng(30).uniform([0.5, 0.3], [60.0, 5.0], (5, 2))],
 )
 def test_at_the_hanging_rest_without_friction_the_poles_are_the_analytic_ones(standard, m, length):
     """A from the FMU's own directional derivatives, its eigenvalues against
-    0, 0, ±j sqrt(g (M + m) / (M L)) to 1e-12 relative (M = 50 kg, g the FMU's)."""
-    big_m = 50.0
-    plant = Plant(standard, disturbance=1, m=m, length=length, big_m=big_m)
-    g = float(next(v.start for v in plant.md.modelVariables if v.name == "g"))
+    0, 0, ±j sqrt(g (M + m) / (M L)) to 1e-12 relative (M and g the FMU's)."""
+    plant = Plant(standard, disturbance=1, m=m, length=length)
+    big_m, g = plant.inner.value("M"), plant.inner.value("g")
     plant.place([0.0] * 7)
     a = plant.matrix(DERIVATIVES, STATES)
     poles = np.linalg.eigvals(a)
@@ -171,3 +126,43 @@ def test_at_the_hanging_rest_without_friction_the_poles_are_the_analytic_ones(st
     assert abs(swing[0] - (-1j * w)) <= 1e-12 * w and abs(swing[-1] - 1j * w) <= 1e-12 * w, poles
     assert all(abs(z) <= 1e-12 * w for z in swing[1:3]), poles
     plant.free()
+
+
+def test_the_linearize_command_writes_the_matrices_poles_and_bode_plots(tmp_path):
+    """scripts/linearize.sh for the three load cases at the hanging rest: A, B, C, D as
+    CSV and JSON equal to the FMU's directional derivatives, the poles the analytic ones,
+    a PNG per case, and the page naming them; a bad argument is refused by name."""
+    packaged("fmu_plant")
+    run = subprocess.run(
+        [str(ROOT / "scripts/linearize.sh"), str(tmp_path)], capture_output=True, text=True
+    )
+    assert run.returncode == 0, run.stderr
+    page = (tmp_path / "index.md").read_text()
+    for name, case in CASES.items():
+        if name == "disturbed":
+            continue
+        folder = tmp_path / name
+        result = json.loads((folder / "linearization.json").read_text())
+        plant = Plant(2, disturbance=1, m=case["m"], length=case["L"])
+        plant.place([0.0] * 7)
+        for label, rows, columns in [
+            ("A", DERIVATIVES, STATES),
+            ("B", DERIVATIVES, INPUTS),
+            ("C", OUTPUTS, STATES),
+            ("D", OUTPUTS, INPUTS),
+        ]:
+            expected = plant.matrix(rows, columns)
+            assert np.array_equal(np.array(result[label]), expected), (name, label)
+            csv = np.loadtxt(folder / f"{label}.csv", delimiter=",", skiprows=1, usecols=range(1, len(columns) + 1), ndmin=2)
+            assert np.array_equal(csv, expected), (name, label)
+        plant.free()
+        p = result["parameters"]
+        w = math.sqrt(p["g"] * (p["M"] + p["m"]) / (p["M"] * p["L"]))
+        imag = sorted(im for _, im in result["poles"])
+        assert abs(imag[0] + w) <= 1e-12 * w and abs(imag[-1] - w) <= 1e-12 * w, result["poles"]
+        assert (folder / "bode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"({name}/bode.png)" in page
+    bad = subprocess.run(
+        [str(ROOT / "scripts/linearize.sh"), "--case", "nope", str(tmp_path)], capture_output=True, text=True
+    )
+    assert bad.returncode != 0 and "no load case nope" in bad.stderr
