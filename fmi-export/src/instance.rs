@@ -1377,5 +1377,8 @@ mod tests {
             Bare.directional_derivative(&[], &[], &[], &mut []),
             Err("this model has no directional derivatives".into())
         );
+        // Nor any declared structure: the XML keeps its defaults.
+        assert_eq!(Bare::dependencies("der(x)"), None);
+        assert!(!Bare::DIRECTIONAL_DERIVATIVES);
     }
 }

@@ -166,3 +166,31 @@ def test_the_linearize_command_writes_the_matrices_poles_and_bode_plots(tmp_path
         [str(ROOT / "scripts/linearize.sh"), "--case", "nope", str(tmp_path)], capture_output=True, text=True
     )
     assert bad.returncode != 0 and "no load case nope" in bad.stderr
+
+
+def test_fmpys_cvode_with_the_fmus_jacobian_is_no_less_accurate_and_calls_the_rhs_less():
+    """The nominal closed loop's plant under fmpy's CVode over its first 2 s (rtol 1e-10,
+    the recorded force held per step), once with CVode's difference quotients and once with the FMU's
+    Jacobian (`cvode_jacobian.fmu_jacobian`), each against the Co-Simulation plant. The
+    time of both, side by side: `scripts/python/cvode_jacobian.py` (not a test)."""
+    from fmpy import read_model_description
+
+    from cvode_jacobian import fmu_jacobian, nominal_run
+
+    path = packaged("fmu_plant")
+    md = read_model_description(path)
+    errors, counts = {}, {}
+    for jacobian in (False, True):
+        counts[jacobian] = {}
+        with fmu_jacobian(md, counts[jacobian], jacobian=jacobian):
+            run, result = nominal_run(path, seconds=2.0)
+        errors[jacobian] = max(
+            np.max(np.abs(result[n] - run[n])) for n in ("x", "theta")
+        )
+    print(f"CVode vs the Co-Simulation plant: {errors[False]:.3e} with difference quotients, "
+          f"{errors[True]:.3e} with the FMU's Jacobian; derivative calls "
+          f"{counts[False]['derivatives']} and {counts[True]['derivatives']}, "
+          f"{counts[True]['jacobians']} Jacobians from the FMU")
+    assert errors[True] <= 1e-6 and errors[True] <= errors[False] * (1 + 1e-3), errors
+    assert counts[True]["jacobians"] > 0 and counts[False]["jacobians"] == 0
+    assert counts[True]["derivatives"] < counts[False]["derivatives"], counts
