@@ -136,6 +136,10 @@ fn the_documentation_page_explains_the_law_and_every_code() {
         docs.html.contains("deployable.ssv"),
         "the shipped parameter set"
     );
+    assert!(
+        !docs.html.contains("id=\"jacobian\""),
+        "no directional derivatives"
+    );
     let lost = model_description::page::Documentation {
         html: docs.html.replace("<li><b>3 = levant</b>", "<li>"),
         icon: docs.icon,

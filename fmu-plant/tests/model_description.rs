@@ -47,6 +47,18 @@ fn the_documentation_page_explains_the_model_and_is_checked_before_packing() {
     }
     assert!(docs.html.contains("plant.F_applied → controller.F_applied"));
     assert!(docs.html.contains("rig.ssv"), "the shipped parameter set");
+    // The directional derivatives' section: each unknown with its knowns.
+    assert!(docs.html.contains("<a href=\"#jacobian\">"));
+    assert!(
+        docs.html
+            .contains("<tr><td><code>der(x)</code></td><td><code>v</code></td></tr>")
+    );
+    let lost = model_description::page::Documentation {
+        html: docs.html.replace("id=\"jacobian\"", ""),
+        icon: docs.icon.clone(),
+    };
+    let e = model_description::page::audit::<PlantFmu>(&lost).unwrap_err();
+    assert!(e.contains("no section #jacobian"), "{e}");
     // The packer refuses a page that lost a variable or reaches outside itself.
     let lost = model_description::page::Documentation {
         html: docs.html.replace("<tr id=\"var-h_max\">", "<tr>"),

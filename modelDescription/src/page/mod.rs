@@ -72,12 +72,17 @@ pub fn documentation<M: Model>(model_dir: &Path) -> Result<Documentation, String
          <header><img src=\"data:image/png;base64,{png}\" alt=\"icon of {id}\">\
          <div><h1>{name} <small>(<code>{id}</code>)</small></h1><p>{description}</p></div></header>\n\
          <nav><a href=\"#model\">Model</a><a href=\"#equations\">Equations</a><a href=\"#loop\">Closed loop</a>\
-         <a href=\"#variables\">Variables</a><a href=\"#sets\">Parameter sets</a>\
+         <a href=\"#variables\">Variables</a>{derivatives}<a href=\"#sets\">Parameter sets</a>\
          <a href=\"#reproduction\">Reproduction</a><a href=\"#about\">Version, licence, citation</a></nav>\n",
         name = escape(info.model_name),
         id = info.model_identifier,
         description = escape(info.description),
         png = base64(&icon),
+        derivatives = if M::DIRECTIONAL_DERIVATIVES {
+            "<a href=\"#jacobian\">Directional derivatives</a>"
+        } else {
+            ""
+        },
     );
     h.push_str(&model.replacen(
         "<h2>Equations</h2>",
@@ -86,6 +91,7 @@ pub fn documentation<M: Model>(model_dir: &Path) -> Result<Documentation, String
     ));
     h.push_str(&closed_loop(info.model_identifier)?);
     h.push_str(&variables::<M>());
+    h.push_str(&jacobian::<M>());
     h.push_str(&parameter_sets::<M>());
     h.push_str(&reproduction()?);
     let _ = write!(
@@ -114,6 +120,42 @@ pub fn documentation<M: Model>(model_dir: &Path) -> Result<Documentation, String
     let docs = Documentation { html: h, icon };
     audit::<M>(&docs)?;
     Ok(docs)
+}
+
+/// The directional derivatives' section (a model that provides them): each unknown and
+/// the knowns it depends on, as `<ModelStructure>` lists them (`Model::dependencies`).
+fn jacobian<M: Model>() -> String {
+    if !M::DIRECTIONAL_DERIVATIVES {
+        return String::new();
+    }
+    let mut s = String::from(
+        "<section id=\"jacobian\"><h2>Directional derivatives</h2>\n<p>This FMU answers \
+         <code>fmi2GetDirectionalDerivative</code>, <code>fmi3GetDirectionalDerivative</code> and \
+         <code>fmi3GetAdjointDerivative</code> in Model Exchange and Co-Simulation with exact \
+         partial derivatives at the current point: the analytic Jacobian of the equations above, \
+         not difference quotients (the adjoint from the same partials: exactly the transpose). \
+         Each unknown depends on the knowns below and on no other (its entries for the others \
+         are 0); in Co-Simulation an output is held over the step, so after a step it does not \
+         depend on the inputs set since. A variable whose description says it has no \
+         derivative under some setting (a quantised or noisy reading) is refused then, with \
+         its name.</p>\n<table><tr><th>unknown</th><th>depends on</th></tr>\n",
+    );
+    for v in M::variables() {
+        if let Some(knowns) = M::dependencies(v.name) {
+            let _ = writeln!(
+                s,
+                "<tr><td><code>{}</code></td><td>{}</td></tr>",
+                escape(v.name),
+                knowns
+                    .iter()
+                    .map(|k| format!("<code>{}</code>", escape(k)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
+    s.push_str("</table></section>\n");
+    s
 }
 
 /// What the packer checks of a page before it packs it: a row for every variable and
@@ -158,6 +200,9 @@ pub fn audit<M: Model>(docs: &Documentation) -> Result<(), String> {
         if !html.contains(&format!("id=\"{id}\"")) {
             problems.push(format!("no section #{id}"));
         }
+    }
+    if M::DIRECTIONAL_DERIVATIVES && !html.contains("id=\"jacobian\"") {
+        problems.push("no section #jacobian for a model with directional derivatives".into());
     }
     for external in [
         "src=\"http",
