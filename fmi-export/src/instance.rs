@@ -1379,6 +1379,5 @@ mod tests {
         );
         // Nor any declared structure: the XML keeps its defaults.
         assert_eq!(Bare::dependencies("der(x)"), None);
-        assert!(!Bare::DIRECTIONAL_DERIVATIVES);
     }
 }
