@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The pages users read inside their tools, checked in a real browser: each FMU's
-# documentation/index.html (unpacked from target/fmu/*.fmu, with its model.png) and the
-# main job's report.html, loaded headless from the file system in Debian's Chromium by
+# documentation/index.html (unpacked from target/fmu/*.fmu, with its model.png), the
+# main job's report.html and the linearisation page (scripts/linearize.sh, written here
+# for the paper's load cases), loaded headless from the file system in Debian's Chromium by
 # Playwright (playwright-core from npm, pinned in scripts/check-docs/package-lock.json;
 # it drives /usr/bin/chromium and downloads no browser). Per page: no console error, no
 # request outside the page's own files, every image decoded, the equations (MathML)
@@ -29,13 +30,16 @@ mkdir -p "$out"
 for id in fmu_plant fmu_controller; do
   python3 -m zipfile -e "target/fmu/$id.fmu" "$out/$id"
 done
+scripts/linearize.sh "$out/linearize" >/dev/null
 fmu_page='"images": 1, "math": 8, "svg": 2, "text": 6000,
   "ids": ["model", "equations", "loop", "variables", "sets", "reproduction", "about"]'
 report_page='"images": 4, "math": 2, "svg": 0, "text": 1500, "ids": ["table", "figures", "provenance"]'
 cat > "$out/pages.json" <<JSON
 [{"name": "fmu_plant", "path": "$out/fmu_plant/documentation/index.html", $fmu_page},
  {"name": "fmu_controller", "path": "$out/fmu_controller/documentation/index.html", $fmu_page},
- {"name": "report", "path": "$report_dir/report.html", $report_page}]
+ {"name": "report", "path": "$report_dir/report.html", $report_page},
+ {"name": "linearize", "path": "$out/linearize/index.html", "images": 3, "math": 2, "svg": 0,
+  "text": 2000, "ids": ["point", "nominal", "light-short", "heavy-long"]}]
 JSON
 node scripts/check-docs/check.mjs "$out" "$out/pages.json"
 

@@ -97,8 +97,10 @@ pub trait Model: Clone + Default + Send + 'static {
 
     /// The knowns, by variable name, that unknown `unknown` (a state derivative, or an
     /// output under Model Exchange) depends on, for `<ModelStructure>`'s `dependencies`:
-    /// the structure of [`Model::directional_derivative`] for every parameter value.
-    /// `None` (the default): none declared (the XML's defaults then).
+    /// the structure of [`Model::directional_derivative`] for every parameter value after
+    /// initialisation. Parameters among them are written in FMI 3.0 only (FMI 2.0.5
+    /// §2.2.8 shows no fixed parameter). `None` (the default): none declared (the XML's
+    /// defaults then).
     fn dependencies(_unknown: &str) -> Option<&'static [&'static str]> {
         None
     }

@@ -87,9 +87,14 @@ impl PlantFmu {
     }
 }
 
-/// The knowns of the directional derivatives, the columns of [`PlantFmu::partials`]:
-/// the states, then the inputs.
-const KNOWNS: [&str; 7] = ["x", "v", "theta", "omega", "F", "d1_ext", "d2_ext"];
+/// The knowns with a column in [`PlantFmu::partials`]: the states, the inputs and the
+/// crane's parameters.
+const KNOWNS: [&str; 11] = [
+    "x", "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+];
+/// The initial states: the states' knowns before initialisation (Initialization Mode),
+/// where the states are theirs.
+const INITIAL_STATES: [&str; 4] = ["x0", "v0", "theta0", "omega0"];
 /// The state derivatives and the exact readings, in the order of the states.
 const DERIVATIVES: [&str; 4] = ["der(x)", "der(v)", "der(theta)", "der(omega)"];
 const READINGS: [&str; 4] = ["x_meas", "v_meas", "theta_meas", "omega_meas"];
@@ -99,43 +104,77 @@ fn name_of(vr: u32) -> &'static str {
     VARIABLES.iter().find(|v| v.vr == vr).map_or("", |v| v.name)
 }
 
-/// The column of known `vr` in [`KNOWNS`].
-fn known_column(vr: u32) -> Result<usize, String> {
-    let name = name_of(vr);
-    KNOWNS.iter().position(|k| *k == name).ok_or_else(|| {
-        format!(
-            "value reference {vr} ({}): derivatives are taken with respect to the states \
-             x, v, theta, omega and the inputs F, d1_ext, d2_ext only",
-            if name.is_empty() { "no variable" } else { name }
-        )
-    })
+/// How an unknown depends on a known.
+#[derive(Clone, Copy)]
+enum Known {
+    /// Through column `k` of [`PlantFmu::partials`].
+    Column(usize),
+    /// Not at all at the current point: `h_max` and the drive act within a step (and
+    /// are refused under Model Exchange); the initial states after initialisation.
+    Zero,
+    /// A sensor's resolution or noise: nothing but the readings depends on it, and
+    /// those, once read by the rig, are not differentiable with respect to it.
+    Sensor(&'static str),
 }
 
 impl PlantFmu {
+    /// Whether the outputs are those of the last Co-Simulation step, held until the
+    /// next.
+    fn held(&self) -> bool {
+        self.plant.is_some() && !self.model_exchange
+    }
+
+    /// The known of value reference `vr`: a state, an input or a real parameter.
+    fn known(&self, vr: u32) -> Result<Known, String> {
+        let name = name_of(vr);
+        let sensors = crane::rig::SensorParams::IDEAL.channels().map(|(n, _)| n);
+        let drive = crane::rig::DriveParams::IDEAL.fields().map(|(n, _)| n);
+        if let Some(k) = KNOWNS.iter().position(|k| *k == name) {
+            Ok(Known::Column(k))
+        } else if let Some(k) = INITIAL_STATES.iter().position(|k| *k == name) {
+            Ok(if self.plant.is_none() {
+                Known::Column(k)
+            } else {
+                Known::Zero
+            })
+        } else if name == "h_max" || drive.contains(&name) {
+            Ok(Known::Zero)
+        } else if let Some(n) = sensors.iter().find(|n| **n == name) {
+            Ok(Known::Sensor(n))
+        } else {
+            Err(format!(
+                "value reference {vr} ({}): derivatives are taken with respect to the states \
+                 x, v, theta, omega, the inputs F, d1_ext, d2_ext and the real parameters only",
+                if name.is_empty() { "no variable" } else { name }
+            ))
+        }
+    }
+
     /// The partial derivatives of unknown `vr` with respect to [`KNOWNS`] at the current
     /// point, from the exact Jacobian `j` of the right-hand side ([`crane::jacobian`]).
     /// After initialisation for Co-Simulation the outputs are those of the last step,
     /// held until the next: they do not depend on the inputs set since (no direct
     /// feedthrough); under Model Exchange, and before initialisation, they are functions
     /// of the current states and inputs. The rig's sensors (quantisation, noise) make
-    /// `*_meas` not differentiable: with any of them on, those are refused.
-    fn partials(&self, j: &crane::jacobian::Jacobian, vr: u32) -> Result<[f64; 7], String> {
+    /// the held `*_meas` not differentiable: with any of them on, those are refused.
+    fn partials(&self, j: &crane::jacobian::Jacobian, vr: u32) -> Result<[f64; 11], String> {
         let name = name_of(vr);
         let unit = |k: usize| std::array::from_fn(|c| if c == k { 1.0 } else { 0.0 });
-        let held = self.plant.is_some() && !self.model_exchange;
         let exact_sensors = self
             .config
             .sensors
             .channels()
             .iter()
             .all(|(_, v)| *v == 0.0);
-        let state = ["x", "v", "theta", "omega"].iter().position(|n| *n == name);
+        let state = KNOWNS[..4].iter().position(|n| *n == name);
         let reading = READINGS.iter().position(|n| *n == name);
         if let Some(r) = DERIVATIVES.iter().position(|n| *n == name) {
-            let (a, b) = (j.states[r], j.inputs[r]);
-            return Ok([a[0], a[1], a[2], a[3], b[0], b[1], b[2]]);
+            let (a, b, p) = (j.states[r], j.inputs[r], j.parameters[r]);
+            return Ok([
+                a[0], a[1], a[2], a[3], b[0], b[1], b[2], p[0], p[1], p[2], p[3],
+            ]);
         }
-        if let Some(k) = state.or(reading.filter(|_| exact_sensors)) {
+        if let Some(k) = state.or(reading.filter(|_| exact_sensors || !self.held())) {
             return Ok(unit(k));
         }
         if reading.is_some() {
@@ -143,25 +182,19 @@ impl PlantFmu {
                 "{name}: the rig's sensors quantise it or add noise, so it has no derivative"
             ));
         }
-        let feedthrough = if held { 0.0 } else { 1.0 };
+        let feedthrough = if self.held() { 0.0 } else { 1.0 };
         Ok(match name {
             "d1" | "d2" => {
                 let r = usize::from(name == "d2");
-                let d = j.disturbances[r];
-                let mut row = [d[0], d[1], d[2], d[3], 0.0, 0.0, 0.0];
+                let (d, p) = (j.disturbances[r], j.disturbance_parameters[r]);
+                let mut row = [
+                    d[0], d[1], d[2], d[3], 0.0, 0.0, 0.0, p[0], p[1], p[2], p[3],
+                ];
                 row[5 + r] = feedthrough;
                 row
             }
             // Before initialisation F_applied is 0; under Model Exchange it is F.
-            "F_applied" => [
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                f64::from(u8::from(self.model_exchange)),
-                0.0,
-                0.0,
-            ],
+            "F_applied" => unit(4).map(|u| u * f64::from(u8::from(self.model_exchange))),
             _ => {
                 return Err(format!(
                     "value reference {vr} ({}): derivatives are of the state derivatives \
@@ -623,7 +656,9 @@ impl Model for PlantFmu {
 
     fn dependencies(unknown: &str) -> Option<&'static [&'static str]> {
         // The sparsity of `crane::jacobian` (nothing depends on x) and of the outputs.
-        const MOTION: &[&str] = &["v", "theta", "omega", "F", "d1_ext", "d2_ext"];
+        const MOTION: &[&str] = &[
+            "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+        ];
         Some(match unknown {
             "der(x)" => &["v"],
             "der(theta)" => &["omega"],
@@ -632,8 +667,8 @@ impl Model for PlantFmu {
             "v" | "v_meas" => &["v"],
             "theta" | "theta_meas" => &["theta"],
             "omega" | "omega_meas" => &["omega"],
-            "d1" => &["v", "theta", "omega", "d1_ext"],
-            "d2" => &["v", "theta", "omega", "d2_ext"],
+            "d1" => &["v", "theta", "omega", "d1_ext", "L"],
+            "d2" => &["v", "theta", "omega", "d2_ext", "L"],
             "F_applied" => &["F"],
             _ => return None,
         })
@@ -646,16 +681,30 @@ impl Model for PlantFmu {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Result<(), String> {
-        let columns = knowns
+        let knowns = knowns
             .iter()
-            .map(|&vr| known_column(vr))
+            .map(|&vr| self.known(vr))
             .collect::<Result<Vec<_>, _>>()?;
         let j = self
             .config
             .jacobian(&self.state(), self.force, self.d1_ext, self.d2_ext);
         for (out, &vr) in sensitivity.iter_mut().zip(unknowns) {
             let row = self.partials(&j, vr)?;
-            *out = columns.iter().zip(seed).map(|(&k, s)| row[k] * s).sum();
+            let mut sum = 0.0;
+            for (known, s) in knowns.iter().zip(seed) {
+                sum += match *known {
+                    Known::Column(k) => row[k] * s,
+                    Known::Sensor(n) if self.held() && READINGS.contains(&name_of(vr)) => {
+                        return Err(format!(
+                            "{}: the rig reads it through the sensor's {n}, which it is not \
+                             differentiable with respect to",
+                            name_of(vr)
+                        ));
+                    }
+                    Known::Zero | Known::Sensor(_) => 0.0,
+                };
+            }
+            *out = sum;
         }
         Ok(())
     }

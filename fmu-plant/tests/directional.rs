@@ -4,9 +4,12 @@
 //! `fmi3GetAdjointDerivative` call): under Model Exchange, every (unknown, known) pair
 //! equals the central difference of what the FMU itself computes (its derivatives and
 //! outputs at moved states and inputs) within that difference's own error estimate, at
-//! points near rest where the friction's `tanh(50 v)` is steepest; the state derivatives'
+//! points near rest where the friction's `tanh(50 v)` is steepest, and with respect to
+//! the parameters `M, m, L, g` against instances with them moved; the state derivatives'
 //! entries are `crane::jacobian`'s bit for bit; both standards give the same bits; the
-//! adjoint is exactly the transpose; what is not differentiable is refused by name.
+//! adjoint is exactly the transpose; the initial states are knowns before initialisation,
+//! the integrator's and the drive's parameters no unknown's; what is not differentiable
+//! is refused by name.
 
 use fmi_export::Model;
 use fmi_export::instance::{Instance, Interface, Standard};
@@ -21,7 +24,9 @@ fn vr(name: &str) -> u32 {
         .vr
 }
 
-const KNOWNS: [&str; 7] = ["x", "v", "theta", "omega", "F", "d1_ext", "d2_ext"];
+const KNOWNS: [&str; 11] = [
+    "x", "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+];
 const UNKNOWNS: [&str; 11] = [
     "der(x)",
     "der(v)",
@@ -36,16 +41,24 @@ const UNKNOWNS: [&str; 11] = [
     "F_applied",
 ];
 
+/// The nominal crane's `M, m, L, g` with payload `m` and cable `l`.
+fn crane(m: f64, l: f64) -> [f64; 4] {
+    let p = crane::plant::CraneParams::NOMINAL;
+    [p.cart_mass, m, l, p.gravity]
+}
+
 /// A Model Exchange instance in Continuous-Time Mode with `disturbance` (1 none, 2 the
-/// paper's), payload `m` and cable `l`.
-fn model_exchange(standard: Standard, disturbance: i32, m: f64, l: f64) -> Instance<PlantFmu> {
+/// paper's) and the parameters `M, m, L, g`.
+fn model_exchange(standard: Standard, disturbance: i32, params: [f64; 4]) -> Instance<PlantFmu> {
     let mut i = Instance::<PlantFmu>::new(standard, Interface::ModelExchange);
     i.setup_experiment(0.0, None).unwrap();
     i.enter_initialization_mode();
     i.set(&[vr("disturbance")], |_| Value::Integer(disturbance))
         .unwrap();
-    i.set(&[vr("m"), vr("L")], |k| Value::Real([m, l][k]))
-        .unwrap();
+    i.set(&[vr("M"), vr("m"), vr("L"), vr("g")], |k| {
+        Value::Real(params[k])
+    })
+    .unwrap();
     i.exit_initialization_mode().unwrap();
     i.enter_continuous_time_mode();
     i
@@ -95,23 +108,29 @@ fn under_model_exchange_every_entry_agrees_with_central_differences_of_the_fmu()
     let mut checked = 0;
     for disturbance in [1, 2] {
         for (m, l) in [(8.0, 1.2), (2.0, 0.8), (40.0, 3.0)] {
-            let mut i = model_exchange(Standard::Fmi2, disturbance, m, l);
+            let params = crane(m, l);
+            let mut i = model_exchange(Standard::Fmi2, disturbance, params);
             for p in POINTS {
                 for (k, known) in KNOWNS.iter().enumerate() {
                     // Central differences at h and h/2; their difference bounds the error
-                    // of the finer one (O(h²): 3/4 of it), rounding added.
-                    let at = |i: &mut Instance<PlantFmu>, h: f64| {
-                        let mut q = p;
-                        q[k] += h;
-                        unknowns(i, q)
+                    // of the finer one (O(h²): 3/4 of it), rounding added. A parameter is
+                    // moved on an instance of its own (it is fixed after initialisation).
+                    let at = |h: f64| {
+                        let (mut q, mut c) = (p, params);
+                        if k < 7 {
+                            q[k] += h;
+                        } else {
+                            c[k - 7] += h;
+                        }
+                        unknowns(&mut model_exchange(Standard::Fmi2, disturbance, c), q)
                     };
-                    let diff = |i: &mut Instance<PlantFmu>, h: f64| -> [f64; 11] {
-                        let (a, b) = (at(i, h), at(i, -h));
+                    let diff = |h: f64| -> [f64; 11] {
+                        let (a, b) = (at(h), at(-h));
                         std::array::from_fn(|u| (a[u] - b[u]) / (2.0 * h))
                     };
                     let h = 1e-5;
-                    let (coarse, fine) = (diff(&mut i, h), diff(&mut i, h / 2.0));
-                    let f = at(&mut i, 0.0);
+                    let (coarse, fine) = (diff(h), diff(h / 2.0));
+                    let f = at(0.0);
                     for (u, unknown) in UNKNOWNS.iter().enumerate() {
                         let error = (fine[u] - coarse[u]).abs()
                             + 4.0 * f64::EPSILON * (1.0 + f[u].abs()) / h;
@@ -137,7 +156,7 @@ fn under_model_exchange_every_entry_agrees_with_central_differences_of_the_fmu()
 
 #[test]
 fn the_declared_dependencies_are_exactly_the_nonzero_entries() {
-    let mut i = model_exchange(Standard::Fmi2, 2, 8.0, 1.2);
+    let mut i = model_exchange(Standard::Fmi2, 2, crane(8.0, 1.2));
     for unknown in UNKNOWNS {
         let declared = PlantFmu::dependencies(unknown).unwrap();
         for known in KNOWNS {
@@ -165,8 +184,8 @@ fn the_declared_dependencies_are_exactly_the_nonzero_entries() {
 
 #[test]
 fn the_state_derivatives_are_cranes_jacobian_and_both_standards_and_the_adjoint_agree() {
-    let mut fmi2 = model_exchange(Standard::Fmi2, 2, 8.0, 1.2);
-    let mut fmi3 = model_exchange(Standard::Fmi3, 2, 8.0, 1.2);
+    let mut fmi2 = model_exchange(Standard::Fmi2, 2, crane(8.0, 1.2));
+    let mut fmi3 = model_exchange(Standard::Fmi3, 2, crane(8.0, 1.2));
     let config = crane::plant::PlantConfig {
         disturbance: crane::plant::DisturbanceModel::Paper,
         ..Default::default()
@@ -184,7 +203,7 @@ fn the_state_derivatives_are_cranes_jacobian_and_both_standards_and_the_adjoint_
         };
         let j = config.jacobian(&s, p[4], p[5], p[6]);
         // The matrix, column by column, from each standard's instance.
-        let mut matrix = [[0.0; 7]; 11];
+        let mut matrix = [[0.0; 11]; 11];
         for (k, &known) in knowns.iter().enumerate() {
             let (mut a, mut b) = ([0.0; 11], [0.0; 11]);
             fmi2.directional_derivative(&unknowns, &[known], &[1.0], &mut a, false)
@@ -197,16 +216,17 @@ fn the_state_derivatives_are_cranes_jacobian_and_both_standards_and_the_adjoint_
             }
         }
         for r in 0..4 {
-            let row = [
-                j.states[r],
-                [j.inputs[r][0], j.inputs[r][1], j.inputs[r][2], 0.0],
-            ];
-            let expected: Vec<f64> = row[0].iter().chain(&row[1][..3]).copied().collect();
+            let expected: Vec<f64> = j.states[r]
+                .iter()
+                .chain(&j.inputs[r])
+                .chain(&j.parameters[r])
+                .copied()
+                .collect();
             assert_eq!(matrix[r].to_vec(), expected, "row {}", UNKNOWNS[r]);
         }
         // The adjoint (FMI 3.0) along each unknown's unit vector: the matrix's row.
         for (u, &unknown) in unknowns.iter().enumerate() {
-            let mut row = [0.0; 7];
+            let mut row = [0.0; 11];
             fmi3.directional_derivative(&[unknown], &knowns, &[1.0], &mut row, true)
                 .unwrap();
             assert_eq!(
@@ -217,7 +237,7 @@ fn the_state_derivatives_are_cranes_jacobian_and_both_standards_and_the_adjoint_
             );
         }
         // A seed: the linear combination, the same bits as the sum in the seed's order.
-        let seed = [0.5, -1.0, 2.0, 0.25, 1e-3, -0.5, 3.0];
+        let seed = [0.5, -1.0, 2.0, 0.25, 1e-3, -0.5, 3.0, 0.1, -0.2, 4.0, 1.5];
         let mut combined = [0.0; 11];
         fmi2.directional_derivative(&unknowns, &knowns, &seed, &mut combined, false)
             .unwrap();
@@ -262,11 +282,19 @@ fn co_simulation_outputs_are_held_and_what_has_no_derivative_is_refused_by_name(
         e.contains("(m): derivatives are of the state derivatives"),
         "{e}"
     );
-    let e = refused(&i, "x", "m");
+    let e = refused(&i, "x", "F_applied");
     assert!(
-        e.contains("(m): derivatives are taken with respect to the states"),
+        e.contains("(F_applied): derivatives are taken with respect to the states"),
         "{e}"
     );
+    // With exact sensors the held readings are the states, but not differentiable with
+    // respect to the sensors' resolution and noise; nothing else depends on those.
+    let e = refused(&i, "theta_meas", "theta_noise");
+    assert!(
+        e.starts_with("theta_meas: the rig reads it through the sensor's theta_noise"),
+        "{e}"
+    );
+    assert_eq!(derivative(&i, "der(v)", "x_resolution"), 0.0);
     // With the rig's sensors on, the readings have no derivative; the rest still has.
     let mut rig = Instance::<PlantFmu>::new(Standard::Fmi2, Interface::CoSimulation);
     rig.sim.model = PlantFmu::rig();
@@ -281,4 +309,57 @@ fn co_simulation_outputs_are_held_and_what_has_no_derivative_is_refused_by_name(
         );
     }
     assert_eq!(derivative(&rig, "theta", "theta"), 1.0);
+}
+
+#[test]
+fn before_initialisation_the_initial_states_are_the_states_knowns_and_after_it_none() {
+    for interface in [Interface::CoSimulation, Interface::ModelExchange] {
+        let mut i = Instance::<PlantFmu>::new(Standard::Fmi3, interface);
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode();
+        i.set(&[vr("disturbance")], |_| Value::Integer(2)).unwrap();
+        i.set(&[vr("v0"), vr("theta0"), vr("omega0")], |k| {
+            Value::Real([0.3, 0.2, -0.4][k])
+        })
+        .unwrap();
+        for (state, initial) in [
+            ("x", "x0"),
+            ("v", "v0"),
+            ("theta", "theta0"),
+            ("omega", "omega0"),
+        ] {
+            for unknown in UNKNOWNS.iter().chain(&["x_meas", "omega_meas"]) {
+                let (a, b) = (
+                    derivative(&i, unknown, state),
+                    derivative(&i, unknown, initial),
+                );
+                assert_eq!(a.to_bits(), b.to_bits(), "∂{unknown}/∂{initial}");
+            }
+        }
+        assert!(derivative(&i, "der(v)", "theta0") != 0.0);
+        // Nothing computed at a point uses the integrator's step or the drive; the
+        // readings before initialisation are the initial states, whatever the sensors.
+        for known in [
+            "h_max",
+            "tau_drive",
+            "F_drive_max",
+            "dF_drive_max",
+            "dead_time",
+            "x_noise",
+        ] {
+            for unknown in UNKNOWNS.iter().chain(&["x_meas"]) {
+                assert_eq!(derivative(&i, unknown, known), 0.0, "∂{unknown}/∂{known}");
+            }
+        }
+        i.exit_initialization_mode().unwrap();
+        for unknown in UNKNOWNS {
+            for initial in ["x0", "v0", "theta0", "omega0"] {
+                assert_eq!(
+                    derivative(&i, unknown, initial),
+                    0.0,
+                    "∂{unknown}/∂{initial}"
+                );
+            }
+        }
+    }
 }

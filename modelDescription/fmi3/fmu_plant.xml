@@ -110,16 +110,16 @@
     <Output valueReference="22" dependencies="22"/>
     <Output valueReference="23" dependencies="23"/>
     <Output valueReference="24" dependencies="10"/>
-    <Output valueReference="25" dependencies="11 21 22 23"/>
-    <Output valueReference="26" dependencies="12 21 22 23"/>
+    <Output valueReference="25" dependencies="2 11 21 22 23"/>
+    <Output valueReference="26" dependencies="2 12 21 22 23"/>
     <Output valueReference="27" dependencies="20"/>
     <Output valueReference="28" dependencies="22"/>
     <Output valueReference="55" dependencies="21"/>
     <Output valueReference="56" dependencies="23"/>
     <ContinuousStateDerivative valueReference="40" dependencies="21"/>
-    <ContinuousStateDerivative valueReference="41" dependencies="10 11 12 21 22 23"/>
+    <ContinuousStateDerivative valueReference="41" dependencies="0 1 2 3 10 11 12 21 22 23"/>
     <ContinuousStateDerivative valueReference="42" dependencies="23"/>
-    <ContinuousStateDerivative valueReference="43" dependencies="10 11 12 21 22 23"/>
+    <ContinuousStateDerivative valueReference="43" dependencies="0 1 2 3 10 11 12 21 22 23"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="22"/>

@@ -377,7 +377,10 @@ fn write_xml<M: Model>(
     // Co-Simulation alone: every output is a state of the FMU (no direct feedthrough).
     // With Model Exchange, what the model declares (`Model::dependencies`), else an
     // output that is a continuous state depends on itself and any other on every known
-    // (F_applied = F there).
+    // (F_applied = F there). Parameters are knowns there in FMI 3.0 only: FMI 2.0.5
+    // §2.2.8, "dependencies of variables that are fixed in Event and Continuous-Time
+    // Mode and at Communication Points are not shown"; FMI 3.0.2 §2.4.8 lists
+    // "parameters (variables with causality = parameter)" among the knowns.
     let declared = |row: usize| {
         M::dependencies(variables[row].name).map(|names| {
             // In ascending order of index (FMI 2.0) or value reference (FMI 3.0).
@@ -387,6 +390,7 @@ fn write_xml<M: Model>(
                     let known = variables.iter().position(|v| v.name == *n);
                     known.unwrap_or_else(|| panic!("{}: no known {n}", variables[row].name))
                 })
+                .filter(|&k| v3 || variables[k].causality != Causality::Parameter)
                 .collect();
             known.sort_unstable_by_key(|&k| if v3 { variables[k].vr as usize } else { k });
             known.iter().map(|&k| id(k)).collect::<Vec<_>>().join(" ")

@@ -6,7 +6,8 @@ both are bound here against fmpy's own SUNDIALS libraries. A thin client: every 
 the FMU's.
 
 `python cvode_jacobian.py [ROUNDS]` times the nominal closed loop's plant both ways, side
-by side (medians of ROUNDS, default 7), and counts the FMU calls.
+by side (medians of ROUNDS, default 7), counts the FMU calls, and measures both runs'
+error against SciPy's DOP853 on the FMU's own right-hand side (`reference_run`).
 """
 
 import contextlib
@@ -89,18 +90,26 @@ def fmu_jacobian(md, counts=None, jacobian=True):
         fmpy.sundials.CVodeSolver = original
 
 
-def nominal_run(path, rtol=1e-10, seconds=20.0):
-    """The nominal closed loop's plant under fmpy's CVode over its first `seconds`: the
+def recorded_force(case, seconds):
+    """The first `seconds` of the closed loop of `case` (the proposed controller,
+    Gauss-Seidel) as recorded by the Rust master: the sample times and forces."""
+    from crane_master import recorded
+
+    run = recorded(case, "proposed_eps0.1")
+    h = run["t"][1] - run["t"][0]
+    return run[: int(round(seconds / h)) + 1], h
+
+
+def cvode_run(path, case="nominal", rtol=1e-10, seconds=20.0):
+    """The plant of `case`'s closed loop under fmpy's CVode over its first `seconds`: the
     recorded force held per step, as `tests/python/test_fmi3_model_exchange.py` runs
     it; returns the recorded run and the result at its sample times."""
     import numpy as np
     from fmpy import simulate_fmu
 
-    from crane_master import CASES, recorded
+    from crane_master import CASES
 
-    run = recorded("nominal", "proposed_eps0.1")
-    h = run["t"][1] - run["t"][0]
-    run = run[: int(round(seconds / h)) + 1]
+    run, h = recorded_force(case, seconds)
     t, force = run["t"][:-1], run["F"][:-1]
     times = np.append(np.repeat(t, 2)[1:], t[-1] + h)
     held = np.append(np.repeat(force, 2)[:-1], force[-1])
@@ -117,11 +126,45 @@ def nominal_run(path, rtol=1e-10, seconds=20.0):
         stop_time=t[-1] + h,
         output_interval=h,
         input=signal,
-        start_values=CASES["nominal"],
+        start_values=CASES[case],
         output=["x", "theta"],
     )
     last = np.append(np.diff(result["time"]) > 0, True)
     return run, result[last]
+
+
+def reference_run(path, case="nominal", seconds=2.0, rtol=1e-13):
+    """An integrator nobody here wrote on the FMU's own right-hand side: SciPy's DOP853
+    (`solve_ivp`, rtol `rtol`, atol rtol·1e-3) over each step of the recorded force, from
+    the FMU's Model Exchange instance (fmpy's setContinuousStates, getDerivatives): x and
+    theta at the sample times."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from crane_master import CASES
+    from linearize import Plant
+
+    run, h = recorded_force(case, seconds)
+    plant = Plant(path, 2, CASES[case])
+    buffer, dx = (ctypes.c_double * 4)(), (ctypes.c_double * 4)()
+    plant.fmu.getContinuousStates(buffer, 4)
+    y = np.array(buffer)
+
+    def rhs(t, state):
+        plant.fmu.setTime(t)
+        plant.fmu.setContinuousStates((ctypes.c_double * 4)(*state), 4)
+        plant.fmu.getDerivatives(dx, 4)
+        return np.array(dx)
+
+    x, theta = [y[0]], [y[2]]
+    for k in range(len(run) - 1):
+        plant.set({"F": float(run["F"][k])})
+        t0 = run["t"][k]
+        y = solve_ivp(rhs, (t0, t0 + h), y, method="DOP853", rtol=rtol, atol=rtol * 1e-3).y[:, -1]
+        x.append(y[0])
+        theta.append(y[2])
+    plant.free()
+    return np.array(x), np.array(theta)
 
 
 def main(argv):
@@ -140,15 +183,24 @@ def main(argv):
         for j in labels:
             start = time.perf_counter()
             with fmu_jacobian(md, counts[j], jacobian=j):
-                nominal_run(path)
+                cvode_run(path)
             times[j].append(time.perf_counter() - start)
+    import numpy as np
+
+    reference = dict(zip(("x", "theta"), reference_run(path, seconds=20.0)))
+    errors = {}
+    for j in labels:
+        with fmu_jacobian(md, {}, jacobian=j):
+            _, result = cvode_run(path)
+        errors[j] = max(np.max(np.abs(result[n] - reference[n])) for n in ("x", "theta"))
     base = statistics.median(times[False])
     for j, label in labels.items():
         m = statistics.median(times[j])
         print(
             f"{label}: median {m:.3f} s over {rounds} rounds, side by side "
             f"({m / base:.3f} x the difference quotients); {counts[j]['derivatives']} derivative "
-            f"calls, {counts[j]['jacobians']} Jacobians from the FMU (the last round)"
+            f"calls, {counts[j]['jacobians']} Jacobians from the FMU (the last round); "
+            f"max |error| of x, theta against DOP853 {errors[j]:.4e}"
         )
 
 

@@ -2,7 +2,8 @@
 nobody here wrote: central differences of the FMU's own derivatives and outputs, taken
 by fmpy's calls (setContinuousStates, setReal, getDerivatives, getReal), and the
 textbook poles of the crane at the hanging rest. FMI 2.0 and 3.0 Model Exchange, and
-FMI 3.0's adjoint.
+FMI 3.0's adjoint; with respect to the parameters M, m, L, g against instances with them
+moved, and in Initialization Mode with respect to the parameters the states start from.
 
 The tolerance of a difference quotient is its own error estimate: the central
 differences D(h) and D(h/2) differ by about 3/4 of D(h)'s O(h²) truncation error, so
@@ -20,7 +21,7 @@ import pytest
 
 from conftest import FMU_DIR, ROOT, packaged
 from crane_master import CASES
-from linearize import DERIVATIVES, INPUTS, KNOWNS, OUTPUTS, STATES
+from linearize import DERIVATIVES, INPUTS, KNOWNS, OUTPUTS, PARAMETERS, STATES
 
 UNKNOWNS = DERIVATIVES + OUTPUTS
 
@@ -39,11 +40,13 @@ class Plant:
     """The plant's Model Exchange instance through fmpy (`linearize.Plant`), and every
     unknown at a point."""
 
-    def __init__(self, standard, disturbance=2, m=8.0, length=1.2):
+    def __init__(self, standard, disturbance=2, m=8.0, length=1.2, initialized=True, **parameters):
         import linearize
 
         path = packaged("fmu_plant") if standard == 2 else str(FMU_DIR / "fmi3" / "fmu_plant.fmu")
-        self.inner = linearize.Plant(path, standard, {"disturbance": disturbance, "m": m, "L": length})
+        self.inner = linearize.Plant(
+            path, standard, {"disturbance": disturbance, "m": m, "L": length, **parameters}, initialized
+        )
         self.md, self.vr, self.fmu = self.inner.md, self.inner.vr, self.inner.fmu
 
     def place(self, p):
@@ -93,6 +96,72 @@ def test_every_entry_agrees_with_central_differences_of_the_fmu(standard, distur
     assert checked == len(POINTS) * len(KNOWNS) * len(UNKNOWNS)
 
 
+def central(at, h=1e-5):
+    """The central difference of `at` (a function of the step) at h/2 and its error
+    estimate (the module's docstring)."""
+    coarse = (at(h) - at(-h)) / (2 * h)
+    fine = (at(h / 2) - at(-h / 2)) / h
+    return fine, np.abs(fine - coarse) + 4 * np.finfo(float).eps * (1 + np.abs(at(0.0))) / h
+
+
+@pytest.mark.parametrize("disturbance", [1, 2], ids=["frictionless", "paper"])
+def test_the_parameters_columns_agree_with_central_differences_over_instances(standard, disturbance):
+    """∂unknowns/∂(M, m, L, g) in Continuous-Time Mode against central differences of the
+    unknowns of instances initialised with the parameter moved (a fixed parameter cannot
+    be set after initialisation)."""
+    nominal = {"M": 24.0, "m": 8.0, "L": 1.2, "g": 9.8}
+    plant = Plant(standard, disturbance)
+    for k, name in enumerate(PARAMETERS):
+        moved = {}
+
+        def at(h):
+            if h not in moved:
+                p = {**nominal, name: nominal[name] + h}
+                moved[h] = Plant(standard, disturbance, p.pop("m"), p.pop("L"), **p)
+            return np.array([moved[h].unknowns(q) for q in POINTS])
+
+        fine, error = central(at)
+        nonzero = False
+        for i, q in enumerate(POINTS):
+            plant.place(q)
+            exact = plant.matrix(UNKNOWNS, [name])[:, 0]
+            bad = np.abs(exact - fine[i]) > 10 * error[i] + 1e-9 * np.abs(fine[i])
+            assert not bad.any(), [(UNKNOWNS[u], name, exact[u], fine[i][u]) for u in np.flatnonzero(bad)]
+            nonzero |= bool(np.any(exact != 0))
+        assert nonzero, f"every partial with respect to {name} is 0"
+        for p in moved.values():
+            p.free()
+    plant.free()
+
+
+def test_in_initialization_mode_the_initial_unknowns_depend_on_the_parameters(standard):
+    """In Initialization Mode (FMI 2.0.5 §2.2.8: the knowns are the inputs and the
+    variables with initial = exact): the initial unknowns against central differences of
+    themselves with the parameter or input set again, on the same instance; the
+    integrator's and the drive's parameters enter none (exactly 0)."""
+    start = {"v0": 0.3, "theta0": 0.2, "omega0": -0.4, "F": 5.0}
+    plant = Plant(standard, disturbance=2, initialized=False)
+    plant.inner.set(start)
+    knowns = ["x0", "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext"] + PARAMETERS
+    exact = plant.matrix(UNKNOWNS, knowns)
+    for k, name in enumerate(knowns):
+        value = {**{n: plant.inner.value(n) for n in knowns if n not in INPUTS},
+                 **{n: 0.0 for n in INPUTS}, **start}[name]
+
+        def at(h):
+            plant.inner.set({name: value + h})
+            return plant.inner.get(UNKNOWNS)
+
+        fine, error = central(at)
+        plant.inner.set({name: value})
+        bad = np.abs(exact[:, k] - fine) > 10 * error + 1e-9 * np.abs(fine)
+        assert not bad.any(), [(UNKNOWNS[u], name, exact[u, k], fine[u]) for u in np.flatnonzero(bad)]
+    assert exact[UNKNOWNS.index("der(v)"), knowns.index("theta0")] != 0
+    zero = plant.matrix(UNKNOWNS, ["h_max", "tau_drive", "F_drive_max", "dF_drive_max", "dead_time"])
+    assert (zero == 0).all()
+    plant.free()
+
+
 def test_both_standards_give_the_same_bits_and_the_adjoint_is_the_transpose():
     fmi2, fmi3 = Plant(2), Plant(3)
     u = [fmi3.vr[n] for n in UNKNOWNS]
@@ -137,7 +206,7 @@ def test_the_linearize_command_writes_the_matrices_poles_and_bode_plots(tmp_path
         [str(ROOT / "scripts/linearize.sh"), str(tmp_path)], capture_output=True, text=True
     )
     assert run.returncode == 0, run.stderr
-    page = (tmp_path / "index.md").read_text()
+    page = (tmp_path / "index.html").read_text()
     for name, case in CASES.items():
         if name == "disturbed":
             continue
@@ -150,6 +219,7 @@ def test_the_linearize_command_writes_the_matrices_poles_and_bode_plots(tmp_path
             ("B", DERIVATIVES, INPUTS),
             ("C", OUTPUTS, STATES),
             ("D", OUTPUTS, INPUTS),
+            ("P", DERIVATIVES, PARAMETERS),
         ]:
             expected = plant.matrix(rows, columns)
             assert np.array_equal(np.array(result[label]), expected), (name, label)
@@ -161,36 +231,41 @@ def test_the_linearize_command_writes_the_matrices_poles_and_bode_plots(tmp_path
         imag = sorted(im for _, im in result["poles"])
         assert abs(imag[0] + w) <= 1e-12 * w and abs(imag[-1] - w) <= 1e-12 * w, result["poles"]
         assert (folder / "bode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert f"({name}/bode.png)" in page
+        assert f'<section id="{name}">' in page and f'src="{name}/bode.png"' in page
     bad = subprocess.run(
         [str(ROOT / "scripts/linearize.sh"), "--case", "nope", str(tmp_path)], capture_output=True, text=True
     )
     assert bad.returncode != 0 and "no load case nope" in bad.stderr
 
 
-def test_fmpys_cvode_with_the_fmus_jacobian_is_no_less_accurate_and_calls_the_rhs_less():
-    """The nominal closed loop's plant under fmpy's CVode over its first 2 s (rtol 1e-10,
-    the recorded force held per step), once with CVode's difference quotients and once with the FMU's
-    Jacobian (`cvode_jacobian.fmu_jacobian`), each against the Co-Simulation plant. The
-    time of both, side by side: `scripts/python/cvode_jacobian.py` (not a test)."""
+@pytest.mark.parametrize("case", ["nominal", "disturbed"])
+def test_fmpys_cvode_with_the_fmus_jacobian_is_no_less_accurate_and_calls_the_rhs_less(case):
+    """The plant of `case`'s closed loop under fmpy's CVode over its first 2 s (rtol
+    1e-10, the recorded force held per step), once with CVode's difference quotients and
+    once with the FMU's Jacobian (`cvode_jacobian.fmu_jacobian`), each against an
+    integrator nobody here wrote, SciPy's DOP853 at rtol 1e-13 on the FMU's own
+    right-hand side (`cvode_jacobian.reference_run`); the Co-Simulation plant against the
+    same reference for scale. The time of both, side by side:
+    `scripts/python/cvode_jacobian.py` (not a test)."""
     from fmpy import read_model_description
 
-    from cvode_jacobian import fmu_jacobian, nominal_run
+    from cvode_jacobian import cvode_run, fmu_jacobian, reference_run
 
     path = packaged("fmu_plant")
     md = read_model_description(path)
+    reference = dict(zip(("x", "theta"), reference_run(path, case, seconds=2.0)))
     errors, counts = {}, {}
     for jacobian in (False, True):
         counts[jacobian] = {}
         with fmu_jacobian(md, counts[jacobian], jacobian=jacobian):
-            run, result = nominal_run(path, seconds=2.0)
-        errors[jacobian] = max(
-            np.max(np.abs(result[n] - run[n])) for n in ("x", "theta")
-        )
-    print(f"CVode vs the Co-Simulation plant: {errors[False]:.3e} with difference quotients, "
-          f"{errors[True]:.3e} with the FMU's Jacobian; derivative calls "
-          f"{counts[False]['derivatives']} and {counts[True]['derivatives']}, "
+            run, result = cvode_run(path, case, seconds=2.0)
+        errors[jacobian] = max(np.max(np.abs(result[n] - reference[n])) for n in ("x", "theta"))
+    co_simulation = max(np.max(np.abs(run[n] - reference[n])) for n in ("x", "theta"))
+    print(f"{case}: CVode vs DOP853 on the FMU: {errors[False]:.4e} with difference quotients, "
+          f"{errors[True]:.4e} with the FMU's Jacobian (the Co-Simulation plant: {co_simulation:.2e}); "
+          f"derivative calls {counts[False]['derivatives']} and {counts[True]['derivatives']}, "
           f"{counts[True]['jacobians']} Jacobians from the FMU")
     assert errors[True] <= 1e-6 and errors[True] <= errors[False] * (1 + 1e-3), errors
+    assert co_simulation <= 1e-7, co_simulation
     assert counts[True]["jacobians"] > 0 and counts[False]["jacobians"] == 0
     assert counts[True]["derivatives"] < counts[False]["derivatives"], counts

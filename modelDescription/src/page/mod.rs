@@ -136,9 +136,12 @@ fn jacobian<M: Model>() -> String {
          not difference quotients (the adjoint from the same partials: exactly the transpose). \
          Each unknown depends on the knowns below and on no other (its entries for the others \
          are 0); in Co-Simulation an output is held over the step, so after a step it does not \
-         depend on the inputs set since. A variable whose description says it has no \
-         derivative under some setting (a quantised or noisy reading) is refused then, with \
-         its name.</p>\n<table><tr><th>unknown</th><th>depends on</th></tr>\n",
+         depend on the inputs set since. The parameters below are knowns in every mode: FMI \
+         3.0's <code>dependencies</code> list them, FMI 2.0's show no fixed parameter (FMI 2.0.5 \
+         §2.2.8); in Initialization Mode the parameters that the states start from are the \
+         states' knowns. A variable whose description says it has no derivative under some \
+         setting (a quantised or noisy reading) is refused then, with its name.</p>\n\
+         <table><tr><th>unknown</th><th>depends on</th></tr>\n",
     );
     for v in M::variables() {
         if let Some(knowns) = M::dependencies(v.name) {
