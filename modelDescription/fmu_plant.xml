@@ -197,21 +197,21 @@
       <Unknown index="34" dependencies="11 12 13 15 16 17"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
+      <Unknown index="14" dependencies="6"/>
+      <Unknown index="15" dependencies="7"/>
+      <Unknown index="16" dependencies="8"/>
+      <Unknown index="17" dependencies="9"/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies="3 7 8 9 12"/>
+      <Unknown index="20" dependencies="3 7 8 9 13"/>
+      <Unknown index="21" dependencies="6"/>
+      <Unknown index="22" dependencies="8"/>
+      <Unknown index="31" dependencies="7"/>
+      <Unknown index="32" dependencies="1 2 3 4 7 8 9 11 12 13"/>
+      <Unknown index="33" dependencies="9"/>
+      <Unknown index="34" dependencies="1 2 3 4 7 8 9 11 12 13"/>
+      <Unknown index="40" dependencies="7"/>
+      <Unknown index="41" dependencies="9"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

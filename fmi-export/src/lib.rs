@@ -105,6 +105,14 @@ pub trait Model: Clone + Default + Send + 'static {
         None
     }
 
+    /// The knowns, by variable name, that initial unknown `unknown` depends on in
+    /// Initialization Mode, for `<InitialUnknowns>`' `dependencies`: inputs and variables
+    /// with `initial = "exact"` (FMI 2.0.5 §2.2.8, FMI 3.0.2 §2.4.8), parameters included in
+    /// both standards. `None` (the default): none declared (every known, the XML's default).
+    fn initial_dependencies(_unknown: &str) -> Option<&'static [&'static str]> {
+        None
+    }
+
     /// Exact directional derivatives at the current point (FMI 2.0.5 §2.1.9, FMI 3.0.2
     /// §2.2.11): `sensitivity[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` (the lengths
     /// checked by the caller), each value reference checked by the model.

@@ -674,6 +674,27 @@ impl Model for PlantFmu {
         })
     }
 
+    fn initial_dependencies(unknown: &str) -> Option<&'static [&'static str]> {
+        // Before initialisation the states are the initial states', F_applied is 0 and
+        // the readings are the states (whatever the sensors).
+        const MOTION: &[&str] = &[
+            "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+        ];
+        Some(match unknown {
+            "der(x)" => &["v0"],
+            "der(theta)" => &["omega0"],
+            "der(v)" | "der(omega)" => MOTION,
+            "x" | "x_meas" => &["x0"],
+            "v" | "v_meas" => &["v0"],
+            "theta" | "theta_meas" => &["theta0"],
+            "omega" | "omega_meas" => &["omega0"],
+            "d1" => &["v0", "theta0", "omega0", "d1_ext", "L"],
+            "d2" => &["v0", "theta0", "omega0", "d2_ext", "L"],
+            "F_applied" => &[],
+            _ => return None,
+        })
+    }
+
     fn directional_derivative(
         &self,
         unknowns: &[u32],

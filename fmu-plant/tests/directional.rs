@@ -27,6 +27,7 @@ fn vr(name: &str) -> u32 {
 const KNOWNS: [&str; 11] = [
     "x", "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
 ];
+const READINGS: [&str; 4] = ["x_meas", "v_meas", "theta_meas", "omega_meas"];
 const UNKNOWNS: [&str; 11] = [
     "der(x)",
     "der(v)",
@@ -362,4 +363,53 @@ fn before_initialisation_the_initial_states_are_the_states_knowns_and_after_it_n
             }
         }
     }
+}
+
+#[test]
+fn in_initialization_mode_the_declared_initial_dependencies_are_exactly_the_nonzero_entries() {
+    use fmi_export::table::{Causality, Initial, Type};
+    // The knowns of Initialization Mode: the real inputs and the real variables with
+    // initial = exact (FMI 2.0.5 §2.2.8).
+    let knowns: Vec<&str> = PlantFmu::variables()
+        .iter()
+        .filter(|v| matches!(v.ty, Type::Real { .. }))
+        .filter(|v| v.causality == Causality::Input || v.initial == Some(Initial::Exact))
+        .map(|v| v.name)
+        .collect();
+    assert!(knowns.len() > 20 && knowns.contains(&"theta0") && knowns.contains(&"h_max"));
+    let starts = [
+        [0.5, 0.3, 0.2, -0.4, 5.0, 1.0, -0.5],
+        [-1.0, -0.1, -0.7, 0.9, -20.0, 0.0, 0.3],
+    ];
+    let mut instances: Vec<Instance<PlantFmu>> = starts
+        .iter()
+        .map(|s| {
+            let mut i = Instance::<PlantFmu>::new(Standard::Fmi2, Interface::ModelExchange);
+            i.setup_experiment(0.0, None).unwrap();
+            i.enter_initialization_mode();
+            i.set(&[vr("disturbance")], |_| Value::Integer(2)).unwrap();
+            let names = ["x0", "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext"];
+            let refs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+            i.set(&refs, |k| Value::Real(s[k])).unwrap();
+            i
+        })
+        .collect();
+    let mut checked = 0;
+    for unknown in UNKNOWNS.iter().chain(&READINGS) {
+        let declared = PlantFmu::initial_dependencies(unknown).unwrap();
+        for known in &knowns {
+            let values: Vec<f64> = instances
+                .iter_mut()
+                .map(|i| derivative(i, unknown, known))
+                .collect();
+            let nonzero = values.iter().any(|&d| d != 0.0);
+            assert_eq!(
+                nonzero,
+                declared.contains(known),
+                "∂{unknown}/∂{known} = {values:?} in Initialization Mode, declared: {declared:?}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, (UNKNOWNS.len() + READINGS.len()) * knowns.len());
 }

@@ -47,11 +47,16 @@ fn the_documentation_page_explains_the_model_and_is_checked_before_packing() {
     }
     assert!(docs.html.contains("plant.F_applied → controller.F_applied"));
     assert!(docs.html.contains("rig.ssv"), "the shipped parameter set");
-    // The directional derivatives' section: each unknown with its knowns.
+    // The directional derivatives' section: each unknown with its knowns, after and
+    // in Initialization Mode.
     assert!(docs.html.contains("<a href=\"#jacobian\">"));
+    assert!(docs.html.contains(
+        "<tr><td><code>der(x)</code></td><td><code>v</code></td><td><code>v0</code></td></tr>"
+    ));
     assert!(
-        docs.html
-            .contains("<tr><td><code>der(x)</code></td><td><code>v</code></td></tr>")
+        docs.html.contains(
+            "<tr><td><code>F_applied</code></td><td><code>F</code></td><td>none</td></tr>"
+        )
     );
     let lost = model_description::page::Documentation {
         html: docs.html.replace("id=\"jacobian\"", ""),

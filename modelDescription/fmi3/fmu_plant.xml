@@ -120,20 +120,20 @@
     <ContinuousStateDerivative valueReference="41" dependencies="0 1 2 3 10 11 12 21 22 23"/>
     <ContinuousStateDerivative valueReference="42" dependencies="23"/>
     <ContinuousStateDerivative valueReference="43" dependencies="0 1 2 3 10 11 12 21 22 23"/>
-    <InitialUnknown valueReference="20"/>
-    <InitialUnknown valueReference="21"/>
-    <InitialUnknown valueReference="22"/>
-    <InitialUnknown valueReference="23"/>
-    <InitialUnknown valueReference="24"/>
-    <InitialUnknown valueReference="25"/>
-    <InitialUnknown valueReference="26"/>
-    <InitialUnknown valueReference="27"/>
-    <InitialUnknown valueReference="28"/>
-    <InitialUnknown valueReference="40"/>
-    <InitialUnknown valueReference="41"/>
-    <InitialUnknown valueReference="42"/>
-    <InitialUnknown valueReference="43"/>
-    <InitialUnknown valueReference="55"/>
-    <InitialUnknown valueReference="56"/>
+    <InitialUnknown valueReference="20" dependencies="5"/>
+    <InitialUnknown valueReference="21" dependencies="6"/>
+    <InitialUnknown valueReference="22" dependencies="7"/>
+    <InitialUnknown valueReference="23" dependencies="8"/>
+    <InitialUnknown valueReference="24" dependencies=""/>
+    <InitialUnknown valueReference="25" dependencies="2 6 7 8 11"/>
+    <InitialUnknown valueReference="26" dependencies="2 6 7 8 12"/>
+    <InitialUnknown valueReference="27" dependencies="5"/>
+    <InitialUnknown valueReference="28" dependencies="7"/>
+    <InitialUnknown valueReference="40" dependencies="6"/>
+    <InitialUnknown valueReference="41" dependencies="0 1 2 3 6 7 8 10 11 12"/>
+    <InitialUnknown valueReference="42" dependencies="8"/>
+    <InitialUnknown valueReference="43" dependencies="0 1 2 3 6 7 8 10 11 12"/>
+    <InitialUnknown valueReference="55" dependencies="6"/>
+    <InitialUnknown valueReference="56" dependencies="8"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -381,8 +381,13 @@ fn write_xml<M: Model>(
     // §2.2.8, "dependencies of variables that are fixed in Event and Continuous-Time
     // Mode and at Communication Points are not shown"; FMI 3.0.2 §2.4.8 lists
     // "parameters (variables with causality = parameter)" among the knowns.
-    let declared = |row: usize| {
-        M::dependencies(variables[row].name).map(|names| {
+    let declared = |row: usize, initial: bool| {
+        let names = if initial {
+            M::initial_dependencies(variables[row].name)
+        } else {
+            M::dependencies(variables[row].name)
+        };
+        names.map(|names| {
             // In ascending order of index (FMI 2.0) or value reference (FMI 3.0).
             let mut known: Vec<usize> = names
                 .iter()
@@ -390,17 +395,19 @@ fn write_xml<M: Model>(
                     let known = variables.iter().position(|v| v.name == *n);
                     known.unwrap_or_else(|| panic!("{}: no known {n}", variables[row].name))
                 })
-                .filter(|&k| v3 || variables[k].causality != Causality::Parameter)
+                .filter(|&k| initial || v3 || variables[k].causality != Causality::Parameter)
                 .collect();
             known.sort_unstable_by_key(|&k| if v3 { variables[k].vr as usize } else { k });
             known.iter().map(|&k| id(k)).collect::<Vec<_>>().join(" ")
         })
     };
-    let dependencies = |row: usize| -> Option<String> {
-        if !model_exchange {
+    let dependencies = |row: usize, initial: bool| -> Option<String> {
+        if initial {
+            declared(row, true)
+        } else if !model_exchange {
             Some(String::new())
         } else {
-            declared(row).or_else(|| states.iter().find(|(s, _)| *s == row).map(|_| id(row)))
+            declared(row, false).or_else(|| states.iter().find(|(s, _)| *s == row).map(|_| id(row)))
         }
     };
     let derivatives: Vec<usize> = states.iter().map(|&(_, d)| d).collect();
@@ -417,7 +424,7 @@ fn write_xml<M: Model>(
                    name: Option<&str>,
                    element: &str,
                    rows: &[usize],
-                   with_dependencies: bool|
+                   initial: bool|
      -> std::io::Result<()> {
         if rows.is_empty() {
             return Ok(());
@@ -427,11 +434,7 @@ fn write_xml<M: Model>(
         }
         for &row in rows {
             let index = id(row);
-            let depends = if with_dependencies {
-                dependencies(row)
-            } else {
-                None
-            };
+            let depends = dependencies(row, initial);
             let mut attributes = vec![(key, index.as_str())];
             if let Some(d) = &depends {
                 attributes.push(("dependencies", d.as_str()));
@@ -444,20 +447,20 @@ fn write_xml<M: Model>(
         Ok(())
     };
     let grouped = |name: &'static str| (!v3).then_some(name);
-    section(&mut x, grouped("Outputs"), output, &outputs, true)?;
+    section(&mut x, grouped("Outputs"), output, &outputs, false)?;
     section(
         &mut x,
         grouped("Derivatives"),
         derivative,
         &derivatives,
-        true,
+        false,
     )?;
     section(
         &mut x,
         grouped("InitialUnknowns"),
         initial_unknown,
         &initial_unknowns,
-        false,
+        true,
     )?;
     x.close("ModelStructure")?;
     x.close("fmiModelDescription")?;

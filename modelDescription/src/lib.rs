@@ -18,9 +18,11 @@
 //!   direct feedthrough), so they give `dependencies=""`; with Model Exchange the
 //!   outputs and the `der(…)` variables (`<Derivatives>` / `<ContinuousStateDerivative>`)
 //!   give the knowns the model declares (`Model::dependencies`: the plant's, the
-//!   sparsity of its exact Jacobian), in ascending order; without a declaration a state
-//!   output depends on its state and the rest on every known. The initial unknowns are
-//!   the outputs and the derivatives.
+//!   sparsity of its exact Jacobian; parameters among them in FMI 3.0 only), in
+//!   ascending order; without a declaration a state output depends on its state and the
+//!   rest on every known. The initial unknowns are the outputs and the derivatives, with
+//!   the knowns of Initialization Mode the model declares (`Model::initial_dependencies`),
+//!   else none written (every known).
 //! - A model with directional derivatives (`Model::DIRECTIONAL_DERIVATIVES`) says so in
 //!   both interfaces: FMI 2.0 `providesDirectionalDerivative`, FMI 3.0
 //!   `providesDirectionalDerivatives` and `providesAdjointDerivatives`.

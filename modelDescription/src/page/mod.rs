@@ -138,22 +138,29 @@ fn jacobian<M: Model>() -> String {
          are 0); in Co-Simulation an output is held over the step, so after a step it does not \
          depend on the inputs set since. The parameters below are knowns in every mode: FMI \
          3.0's <code>dependencies</code> list them, FMI 2.0's show no fixed parameter (FMI 2.0.5 \
-         §2.2.8); in Initialization Mode the parameters that the states start from are the \
-         states' knowns. A variable whose description says it has no derivative under some \
+         §2.2.8); in Initialization Mode the knowns are the inputs and the parameters \
+         (<code>initial=\"exact\"</code>), those that the states start from standing for the \
+         states. A variable whose description says it has no derivative under some \
          setting (a quantised or noisy reading) is refused then, with its name.</p>\n\
-         <table><tr><th>unknown</th><th>depends on</th></tr>\n",
+         <table><tr><th>unknown</th><th>depends on</th><th>in Initialization Mode</th></tr>\n",
     );
+    let list = |knowns: Option<&[&str]>| match knowns {
+        None => "every known".to_string(),
+        Some([]) => "none".to_string(),
+        Some(knowns) => knowns
+            .iter()
+            .map(|k| format!("<code>{}</code>", escape(k)))
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
     for v in M::variables() {
         if let Some(knowns) = M::dependencies(v.name) {
             let _ = writeln!(
                 s,
-                "<tr><td><code>{}</code></td><td>{}</td></tr>",
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>",
                 escape(v.name),
-                knowns
-                    .iter()
-                    .map(|k| format!("<code>{}</code>", escape(k)))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                list(Some(knowns)),
+                list(M::initial_dependencies(v.name)),
             );
         }
     }
