@@ -99,6 +99,45 @@ const INITIAL_STATES: [&str; 4] = ["x0", "v0", "theta0", "omega0"];
 const DERIVATIVES: [&str; 4] = ["der(x)", "der(v)", "der(theta)", "der(omega)"];
 const READINGS: [&str; 4] = ["x_meas", "v_meas", "theta_meas", "omega_meas"];
 
+/// Each unknown with the knowns it depends on after initialisation
+/// ([`Model::dependencies`]: the sparsity of [`crane::jacobian`], where nothing depends on
+/// `x`, and of the outputs) and in Initialization Mode ([`Model::initial_dependencies`]:
+/// the initial states stand for the states, `F_applied` is 0 and the readings are the
+/// states whatever the sensors).
+const DEPENDENCIES: [(&str, &[&str], &[&str]); 15] = {
+    const MOTION: &[&str] = &[
+        "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+    ];
+    const INITIAL_MOTION: &[&str] = &[
+        "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
+    ];
+    [
+        ("der(x)", &["v"], &["v0"]),
+        ("der(v)", MOTION, INITIAL_MOTION),
+        ("der(theta)", &["omega"], &["omega0"]),
+        ("der(omega)", MOTION, INITIAL_MOTION),
+        ("x", &["x"], &["x0"]),
+        ("v", &["v"], &["v0"]),
+        ("theta", &["theta"], &["theta0"]),
+        ("omega", &["omega"], &["omega0"]),
+        ("x_meas", &["x"], &["x0"]),
+        ("v_meas", &["v"], &["v0"]),
+        ("theta_meas", &["theta"], &["theta0"]),
+        ("omega_meas", &["omega"], &["omega0"]),
+        (
+            "d1",
+            &["v", "theta", "omega", "d1_ext", "L"],
+            &["v0", "theta0", "omega0", "d1_ext", "L"],
+        ),
+        (
+            "d2",
+            &["v", "theta", "omega", "d2_ext", "L"],
+            &["v0", "theta0", "omega0", "d2_ext", "L"],
+        ),
+        ("F_applied", &["F"], &[]),
+    ]
+};
+
 /// The name of the variable of value reference `vr` ("" for none).
 fn name_of(vr: u32) -> &'static str {
     VARIABLES.iter().find(|v| v.vr == vr).map_or("", |v| v.name)
@@ -655,44 +694,17 @@ impl Model for PlantFmu {
     const DIRECTIONAL_DERIVATIVES: bool = true;
 
     fn dependencies(unknown: &str) -> Option<&'static [&'static str]> {
-        // The sparsity of `crane::jacobian` (nothing depends on x) and of the outputs.
-        const MOTION: &[&str] = &[
-            "v", "theta", "omega", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
-        ];
-        Some(match unknown {
-            "der(x)" => &["v"],
-            "der(theta)" => &["omega"],
-            "der(v)" | "der(omega)" => MOTION,
-            "x" | "x_meas" => &["x"],
-            "v" | "v_meas" => &["v"],
-            "theta" | "theta_meas" => &["theta"],
-            "omega" | "omega_meas" => &["omega"],
-            "d1" => &["v", "theta", "omega", "d1_ext", "L"],
-            "d2" => &["v", "theta", "omega", "d2_ext", "L"],
-            "F_applied" => &["F"],
-            _ => return None,
-        })
+        DEPENDENCIES
+            .iter()
+            .find(|(u, ..)| *u == unknown)
+            .map(|(_, after, _)| *after)
     }
 
     fn initial_dependencies(unknown: &str) -> Option<&'static [&'static str]> {
-        // Before initialisation the states are the initial states', F_applied is 0 and
-        // the readings are the states (whatever the sensors).
-        const MOTION: &[&str] = &[
-            "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext", "M", "m", "L", "g",
-        ];
-        Some(match unknown {
-            "der(x)" => &["v0"],
-            "der(theta)" => &["omega0"],
-            "der(v)" | "der(omega)" => MOTION,
-            "x" | "x_meas" => &["x0"],
-            "v" | "v_meas" => &["v0"],
-            "theta" | "theta_meas" => &["theta0"],
-            "omega" | "omega_meas" => &["omega0"],
-            "d1" => &["v0", "theta0", "omega0", "d1_ext", "L"],
-            "d2" => &["v0", "theta0", "omega0", "d2_ext", "L"],
-            "F_applied" => &[],
-            _ => return None,
-        })
+        DEPENDENCIES
+            .iter()
+            .find(|(u, ..)| *u == unknown)
+            .map(|(_, _, initial)| *initial)
     }
 
     fn directional_derivative(

@@ -145,8 +145,7 @@ def test_in_initialization_mode_the_initial_unknowns_depend_on_the_parameters(st
     knowns = ["x0", "v0", "theta0", "omega0", "F", "d1_ext", "d2_ext"] + PARAMETERS
     exact = plant.matrix(UNKNOWNS, knowns)
     for k, name in enumerate(knowns):
-        value = {**{n: plant.inner.value(n) for n in knowns if n not in INPUTS},
-                 **{n: 0.0 for n in INPUTS}, **start}[name]
+        value = start.get(name, 0.0 if name in INPUTS else plant.inner.value(name))
 
         def at(h):
             plant.inner.set({name: value + h})
